@@ -1,0 +1,29 @@
+"""robodyn: robot dynamics by the Lagrange-Euler method, the helper library of a course.
+
+Data flows one way: model -> equations -> numbers -> motion -> pictures, and
+answers -> checks -> feedback. Plotting and widgets are imported on first use,
+so ``import robodyn`` stays light.
+
+Example:
+    >>> import robodyn as rd
+    >>> pend = rd.models.pendulum()
+    >>> traj = rd.simulate(pend, [0.2], [0.0], (0, 1), params={'m': 1, 'l': 1, 'g': 9.81})
+"""
+
+from . import checking, models
+from .lagrange import Derivation, LagrangianSystem, dynamicsymbols, t
+from .numeric import NumericModel
+from .simulate import Trajectory, simulate
+
+__all__ = ["LagrangianSystem", "Derivation", "NumericModel", "Trajectory", "simulate",
+           "models", "checking", "dynamicsymbols", "t", "plotting", "widgets"]
+
+__version__ = "0.1.0"
+
+
+def __getattr__(name):
+    # matplotlib and ipywidgets are heavy: load plotting and widgets only when asked for.
+    if name in ("plotting", "widgets", "animation"):
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'robodyn' has no attribute {name!r}")

@@ -1,0 +1,4 @@
+"""Exercise checking."""
+from .compare import Feedback, compare
+
+__all__ = ["Feedback", "compare"]

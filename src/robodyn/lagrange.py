@@ -1,0 +1,334 @@
+"""The Lagrangian system: energies in, equations of motion out.
+
+A `LagrangianSystem` holds generalized coordinates q(t), the kinetic energy
+T(q, q̇), the potential energy V(q) and the generalized non-conservative forces
+Q (damping, applied forces). From them it derives, lazily and once:
+
+* the Lagrangian L = T - V and the Euler-Lagrange equations
+  d/dt ∂L/∂q̇ - ∂L/∂q - Q = 0,
+* the split  M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + Q  with M the Hessian of T in q̇,
+  C built from Christoffel symbols (so that Ṁ - 2C is skew-symmetric) and
+  G = ∂V/∂q,
+* the energy T + V and a step-by-step derivation for display in a notebook.
+
+Example:
+    >>> import sympy as sp, robodyn as rd
+    >>> x = rd.dynamicsymbols('x'); m, k = sp.symbols('m k', positive=True)
+    >>> sys = rd.LagrangianSystem([x], sp.Rational(1, 2)*m*x.diff()**2, k*x**2/2)
+    >>> sys.equations_of_motion
+    Matrix([[k*x(t) + m*Derivative(x(t), (t, 2))]])
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.physics.mechanics import dynamicsymbols
+from sympy.physics.vector.printing import vlatex
+
+from ._validate import check_expression
+
+t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics
+
+__all__ = ["LagrangianSystem", "dynamicsymbols", "t"]
+
+
+def _tidy(expr):
+    """A cheap tidy-up for display: expand, then collect trigonometric identities.
+
+    Only used on small expressions (1-3 coordinates); it never changes the value.
+    """
+    expr = sp.expand(expr)
+    if sp.count_ops(expr) > 400:  # trigsimp cost grows fast; leave big ones expanded
+        return expr
+    return sp.factor_terms(sp.trigsimp(expr))
+
+
+class LagrangianSystem:
+    """A mechanical system described by its energies.
+
+    Args:
+        coordinates: the generalized coordinates, sympy functions of time
+            (``dynamicsymbols``), one per degree of freedom.
+        kinetic: the kinetic energy T, an expression in q, q̇ and parameters,
+            quadratic in q̇.
+        potential: the potential energy V, an expression in q and parameters.
+        forces: the generalized non-conservative forces Q, one per coordinate
+            (e.g. ``[-c*x.diff()]`` for viscous damping, or an applied force
+            ``F0*cos(w*t)``); ``None`` means none. The actuator torque τ is not
+            part of Q: it is the input of simulation and the output of inverse
+            dynamics.
+        constraints: reserved for holonomic constraints η(q) = 0 (not yet
+            supported: passing any raises ``NotImplementedError``).
+        parameters: the constant symbols, as a list of Symbols or a dict
+            name -> Symbol; by default every free symbol except t, sorted by
+            name.
+        name: a short human-readable name used in messages.
+
+    Example:
+        >>> import sympy as sp, robodyn as rd
+        >>> th = rd.dynamicsymbols('theta'); m, l, g = sp.symbols('m l g', positive=True)
+        >>> pend = rd.LagrangianSystem([th], m*l**2*th.diff()**2/2, m*g*l*(1 - sp.cos(th)))
+        >>> pend.mass_matrix
+        Matrix([[l**2*m]])
+    """
+
+    def __init__(self, coordinates, kinetic, potential, forces=None, constraints=None,
+                 parameters=None, name=None):
+        self.name = str(name) if name is not None else "the system"
+        self.coordinates = self._check_coordinates(coordinates)
+        n = len(self.coordinates)
+        self.velocities = [q.diff(t) for q in self.coordinates]
+        self.accelerations = [q.diff(t, 2) for q in self.coordinates]
+        self.kinetic = check_expression(kinetic, "kinetic")
+        self.potential = check_expression(potential, "potential")
+        if forces is None:
+            self.forces = sp.zeros(n, 1)
+        else:
+            if isinstance(forces, (sp.Expr, int, float)) and n == 1:
+                forces = [forces]
+            if not isinstance(forces, (list, tuple, sp.MatrixBase)):
+                raise TypeError(
+                    f"forces must be a list with one generalized force per coordinate, "
+                    f"got {type(forces).__name__}")
+            forces = list(sp.Matrix(forces)) if isinstance(forces, sp.MatrixBase) else list(forces)
+            if len(forces) != n:
+                raise ValueError(
+                    f"forces has {len(forces)} entries but {self.name} has {n} coordinates")
+            self.forces = sp.Matrix([check_expression(f, f"forces[{i}]")
+                                     for i, f in enumerate(forces)])
+        if constraints is not None:
+            raise NotImplementedError(
+                "constraints are not supported yet: LagrangianSystem takes constraints=None")
+        self.constraints = None
+        self._check_potential_is_positional()
+        self.parameters = self._collect_parameters(parameters)
+        self._cache = {}
+
+    # -- input checks -------------------------------------------------------
+    @staticmethod
+    def _check_coordinates(coordinates):
+        if isinstance(coordinates, sp.Basic):
+            coordinates = [coordinates]
+        if not isinstance(coordinates, (list, tuple)) or len(coordinates) == 0:
+            raise TypeError(
+                "coordinates must be a non-empty list of functions of time such as "
+                f"dynamicsymbols('q1 q2'), got {coordinates!r}")
+        for i, q in enumerate(coordinates):
+            ok = (isinstance(q, sp.Function) or isinstance(q, sp.core.function.AppliedUndef)) \
+                and q.args == (t,)
+            if not ok:
+                raise TypeError(
+                    f"coordinates[{i}] must be a function of time t made with "
+                    f"dynamicsymbols, got {q!r} ({type(q).__name__})")
+        if len(set(coordinates)) != len(coordinates):
+            raise ValueError(f"coordinates has a repeated entry: {list(coordinates)}")
+        return list(coordinates)
+
+    def _check_potential_is_positional(self):
+        rates = [d for d in self.potential.atoms(sp.Derivative)]
+        if rates:
+            raise ValueError(
+                f"potential must depend on the coordinates only, but it contains {rates[0]}: "
+                "velocity-dependent terms belong in the kinetic energy or the forces")
+
+    def _collect_parameters(self, parameters):
+        exprs = [self.kinetic, self.potential, *self.forces]
+        found = set().union(*(e.free_symbols for e in exprs)) - {t}
+        if parameters is None:
+            symbols = sorted(found, key=lambda s: s.name)
+        else:
+            if isinstance(parameters, dict):
+                symbols = list(parameters.values())
+            elif isinstance(parameters, (list, tuple)):
+                symbols = list(parameters)
+            else:
+                raise TypeError(
+                    f"parameters must be a list of sympy Symbols or a dict name -> Symbol, "
+                    f"got {type(parameters).__name__}")
+            for s in symbols:
+                if not isinstance(s, sp.Symbol):
+                    raise TypeError(f"parameters must hold sympy Symbols, got {s!r}")
+            missing = found - set(symbols)
+            if missing:
+                names = ", ".join(sorted(s.name for s in missing))
+                raise ValueError(
+                    f"parameters does not list {names}, which the energies or forces use")
+        return {s.name: s for s in symbols}
+
+    # -- the derivation -------------------------------------------------------
+    def _cached(self, key, build):
+        if key not in self._cache:
+            self._cache[key] = build()
+        return self._cache[key]
+
+    @property
+    def n(self):
+        """The number of coordinates (degrees of freedom)."""
+        return len(self.coordinates)
+
+    @property
+    def lagrangian(self):
+        """L = T - V."""
+        return self.kinetic - self.potential
+
+    @property
+    def dL_dqdot(self):
+        """∂L/∂q̇, one row per coordinate (the generalized momenta)."""
+        return self._cached("dL_dqdot", lambda: sp.Matrix(
+            [_tidy(self.lagrangian.diff(v)) for v in self.velocities]))
+
+    @property
+    def ddt_dL_dqdot(self):
+        """d/dt ∂L/∂q̇, one row per coordinate."""
+        return self._cached("ddt", lambda: sp.Matrix(
+            [_tidy(p.diff(t)) for p in self.dL_dqdot]))
+
+    @property
+    def dL_dq(self):
+        """∂L/∂q, one row per coordinate."""
+        return self._cached("dL_dq", lambda: sp.Matrix(
+            [_tidy(self.lagrangian.diff(q)) for q in self.coordinates]))
+
+    @property
+    def equations_of_motion(self):
+        """d/dt ∂L/∂q̇ - ∂L/∂q - Q, one row per coordinate; each row equals τ_i."""
+        return self._cached("eom", lambda: sp.Matrix(
+            [_tidy(a - b - f) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq, self.forces)]))
+
+    @property
+    def mass_matrix(self):
+        """M(q) = ∂²T/∂q̇∂q̇, symmetric (T must be quadratic in the velocities)."""
+        return self._cached("M", self._build_mass_matrix)
+
+    def _build_mass_matrix(self):
+        n, v = self.n, self.velocities
+        M = sp.zeros(n, n)
+        for i in range(n):
+            dTi = self.kinetic.diff(v[i])
+            for j in range(i, n):
+                M[i, j] = M[j, i] = _tidy(dTi.diff(v[j]))
+        for entry in M:
+            if any(entry.has(d) for d in v):
+                raise ValueError(
+                    f"kinetic must be quadratic in the velocities, but its Hessian in q̇ still "
+                    f"depends on them: {entry}")
+        rest = sp.expand(self.kinetic - (sp.Matrix(v).T * M * sp.Matrix(v))[0] / 2)
+        if rest != 0 and _tidy(rest) != 0:
+            raise ValueError(
+                "kinetic must be a quadratic form ½ q̇ᵀ M q̇ in the velocities (a natural "
+                f"system); it has the extra terms {_tidy(rest)}")
+        return M
+
+    @property
+    def gravity_vector(self):
+        """G(q) = ∂V/∂q."""
+        return self._cached("G", lambda: sp.Matrix(
+            [_tidy(self.potential.diff(q)) for q in self.coordinates]))
+
+    @property
+    def christoffel_symbols(self):
+        """Γ[k][i][j] = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j - ∂M_ij/∂q_k) (first kind)."""
+        return self._cached("christoffel", self._build_christoffel)
+
+    def _build_christoffel(self):
+        n, q, M = self.n, self.coordinates, self.mass_matrix
+        dM = [M.diff(qi) for qi in q]  # dM[i][k, j] = ∂M_kj/∂q_i
+        return [[[_tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2) for j in range(n)]
+                 for i in range(n)] for k in range(n)]
+
+    @property
+    def coriolis_matrix(self):
+        """C(q, q̇) with C_kj = Σ_i Γ_kij q̇_i, so that Ṁ - 2C is skew-symmetric."""
+        def build():
+            n, v, gam = self.n, self.velocities, self.christoffel_symbols
+            return sp.Matrix(n, n, lambda k, j: _tidy(sum(gam[k][i][j] * v[i]
+                                                          for i in range(n))))
+        return self._cached("C", build)
+
+    @property
+    def energy(self):
+        """The total mechanical energy T + V."""
+        return self.kinetic + self.potential
+
+    def derivation(self):
+        """The Euler-Lagrange steps, for display: ∂L/∂q̇, d/dt ∂L/∂q̇, ∂L/∂q, the result.
+
+        Example:
+            >>> import robodyn as rd
+            >>> steps = rd.models.spring_mass().derivation()
+            >>> [name for name, _ in steps.steps][:2]
+            ['L', 'dL/dqdot']
+        """
+        return Derivation(self)
+
+    def numeric(self, params=None):
+        """A fast numeric model with the parameters bound by name.
+
+        Example:
+            >>> import robodyn as rd
+            >>> num = rd.models.spring_mass().numeric({'m': 2.0, 'k': 8.0})
+            >>> float(num.forward_dynamics([1.0], [0.0])[0])
+            -4.0
+        """
+        from .numeric import NumericModel
+        return NumericModel(self, params)
+
+    def __repr__(self):
+        names = ", ".join(str(q.func) for q in self.coordinates)
+        return f"<LagrangianSystem {self.name}: coordinates ({names}), parameters " \
+               f"({', '.join(self.parameters)})>"
+
+
+class Derivation:
+    """The steps of an Euler-Lagrange derivation; shows as aligned equations in a notebook.
+
+    ``steps`` is a list of (name, sympy object): ``L``, ``dL/dqdot``,
+    ``d/dt dL/dqdot``, ``dL/dq``, ``Q`` and ``result`` (the equations of motion).
+
+    Example:
+        >>> import robodyn as rd
+        >>> d = rd.models.pendulum().derivation()
+        >>> d['result'][0] == rd.models.pendulum().equations_of_motion[0]
+        True
+    """
+
+    def __init__(self, system):
+        self.system = system
+        self.steps = [
+            ("L", system.lagrangian),
+            ("dL/dqdot", system.dL_dqdot),
+            ("d/dt dL/dqdot", system.ddt_dL_dqdot),
+            ("dL/dq", system.dL_dq),
+            ("Q", system.forces),
+            ("result", system.equations_of_motion),
+        ]
+
+    def __getitem__(self, name):
+        for key, value in self.steps:
+            if key == name:
+                return value
+        raise KeyError(f"no step {name!r}; the steps are {[k for k, _ in self.steps]}")
+
+    def _lines(self):
+        """One (left side, right side) pair of LaTeX per displayed equation."""
+        sys = self.system
+        lx = vlatex
+        rows = [(r"L = T - V", lx(sys.lagrangian))]
+        for i, (q, v) in enumerate(zip(sys.coordinates, sys.velocities)):
+            qs, vs = lx(q), lx(v)
+            rows.append((rf"\frac{{\partial L}}{{\partial {vs}}}", lx(sys.dL_dqdot[i])))
+            rows.append((rf"\frac{{d}}{{dt}}\frac{{\partial L}}{{\partial {vs}}}",
+                         lx(sys.ddt_dL_dqdot[i])))
+            rows.append((rf"\frac{{\partial L}}{{\partial {qs}}}", lx(sys.dL_dq[i])))
+            if sys.forces[i] != 0:
+                rows.append((rf"Q_{{{qs}}}", lx(sys.forces[i])))
+        for i, q in enumerate(sys.coordinates):
+            rows.append((rf"\tau_{{{lx(q)}}}", lx(sys.equations_of_motion[i])))
+        return rows
+
+    def _repr_latex_(self):
+        body = r" \\ ".join(f"{lhs} &= {rhs}" for lhs, rhs in self._lines())
+        return rf"$$\begin{{aligned}} {body} \end{{aligned}}$$"
+
+    def __repr__(self):
+        return "\n".join(f"{name}: {value}" for name, value in self.steps)

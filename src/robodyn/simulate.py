@@ -1,0 +1,160 @@
+"""Forward dynamics in time: integrate M q̈ + C q̇ + G = τ + Q with scipy's solve_ivp.
+
+Example:
+    >>> import robodyn as rd
+    >>> traj = rd.simulate(rd.models.pendulum(), [0.5], [0.0], (0, 2),
+    ...                    params={'m': 1.0, 'l': 1.0, 'g': 9.81})
+    >>> traj.q.shape[1], abs(traj.energy[-1] - traj.energy[0]) < 1e-9
+    (1, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ._validate import check_real, check_state
+from .lagrange import LagrangianSystem
+from .numeric import NumericModel
+
+__all__ = ["Trajectory", "simulate"]
+
+
+@dataclass
+class Trajectory:
+    """A simulated motion, sampled at the times `t`.
+
+    Attributes:
+        t: sample times, shape (samples,).
+        q, qd, qdd: coordinates, velocities, accelerations, shape (samples, n).
+        tau: the actuator forces applied, shape (samples, n).
+        energy: T + V at each sample, shape (samples,).
+        coordinates: the names of the coordinates (for labels).
+        model: the NumericModel that was integrated.
+        multipliers, constraint_forces: for constrained systems (else None).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    energy: np.ndarray
+    coordinates: list
+    model: NumericModel = field(repr=False)
+    multipliers: np.ndarray | None = None
+    constraint_forces: np.ndarray | None = None
+
+    def __repr__(self):
+        return (f"<Trajectory of {self.model.system.name}: {len(self.t)} samples, "
+                f"t = {self.t[0]:g} .. {self.t[-1]:g}>")
+
+
+def _tau_function(tau, n, name):
+    """Turn `tau` (None, a constant vector or a function of (t, q, qd)) into a function."""
+    if tau is None:
+        return None
+    if callable(tau):
+        return tau
+    const = check_state(tau, "tau", n, name)
+    if const.ndim != 1:
+        raise ValueError(f"tau must be {n} numbers or a function of (t, q, qd), "
+                         f"got shape {const.shape}")
+    return lambda time, q, qd: const
+
+
+def _checked_tau(tau_fn, n, t0, q0, qd0):
+    """Call tau once at the start so that a broken function fails here, clearly."""
+    try:
+        value = np.asarray(tau_fn(t0, q0.copy(), qd0.copy()), dtype=float)
+    except Exception as exc:  # the student's function: report, don't bury
+        raise ValueError(f"tau(t, q, qd) raised {type(exc).__name__}: {exc} "
+                         f"when called at t = {t0:g}") from exc
+    if value.shape not in ((n,), ()) or (value.shape == () and n != 1):
+        raise ValueError(f"tau(t, q, qd) must return {n} numbers, returned shape {value.shape}")
+
+    def wrapped(time, q, qd):
+        return np.reshape(np.asarray(tau_fn(time, q, qd), dtype=float), n)
+    return wrapped
+
+
+def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
+             rtol=1e-10, atol=1e-12, method="DOP853", max_step=np.inf):
+    """Integrate the equations of motion from (q0, qd0) over t_span.
+
+    Args:
+        system: a LagrangianSystem (then `params` binds its parameters) or a
+            NumericModel (then `params` must be None).
+        q0, qd0: initial coordinates and velocities, n numbers each.
+        t_span: (t0, t1) with t1 > t0.
+        params: dict name -> value of every parameter of the system.
+        tau: actuator forces, None, n constants, or a function tau(t, q, qd)
+            returning n numbers.
+        t_eval: sample times (increasing, inside t_span); by default 100 per
+            unit of time, at least 201.
+        rtol, atol, method, max_step: passed to scipy's solve_ivp; the
+            defaults are accurate (DOP853, 1e-10, 1e-12).
+
+    Returns:
+        a Trajectory.
+
+    Example:
+        >>> import robodyn as rd
+        >>> tr = rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 1),
+        ...                  params={'m': 1.0, 'k': 1.0}, t_eval=[0, 1])
+        >>> round(float(tr.q[-1, 0]), 6)   # cos(1)
+        0.540302
+    """
+    if isinstance(system, NumericModel):
+        if params is not None:
+            raise ValueError("params must be None when system is a NumericModel "
+                             "(its parameters are already bound)")
+        model = system
+    elif isinstance(system, LagrangianSystem):
+        model = system.numeric(params)
+    else:
+        raise TypeError(f"system must be a LagrangianSystem or a NumericModel, "
+                        f"got {type(system).__name__}")
+    n, name = model.n, model.system.name
+    q0 = check_state(q0, "q0", n, name)
+    qd0 = check_state(qd0, "qd0", n, name)
+    if q0.ndim != 1 or qd0.ndim != 1:
+        raise ValueError("q0 and qd0 must be single states, one number per coordinate")
+    try:
+        t0, t1 = t_span
+    except (TypeError, ValueError):
+        raise ValueError(f"t_span must be a pair (t0, t1), got {t_span!r}") from None
+    t0, t1 = check_real(t0, "t_span[0]"), check_real(t1, "t_span[1]")
+    if not t1 > t0:
+        raise ValueError(f"t_span must increase (t1 > t0), got ({t0:g}, {t1:g})")
+    if t_eval is None:
+        t_eval = np.linspace(t0, t1, max(201, int(round(100 * (t1 - t0))) + 1))
+    else:
+        t_eval = np.asarray(t_eval, dtype=float)
+        if t_eval.ndim != 1 or t_eval.size == 0:
+            raise ValueError(f"t_eval must be a 1-D array of times, got shape {t_eval.shape}")
+        if np.any(np.diff(t_eval) <= 0) or t_eval[0] < t0 or t_eval[-1] > t1:
+            raise ValueError("t_eval must increase and lie inside t_span")
+    for value, label in [(rtol, "rtol"), (atol, "atol")]:
+        if check_real(value, label) <= 0:
+            raise ValueError(f"{label} must be positive, got {value}")
+    tau_fn = _tau_function(tau, n, name)
+    if tau_fn is not None:
+        tau_fn = _checked_tau(tau_fn, n, t0, q0, qd0)
+
+    sol = solve_ivp(model.ode_rhs(tau_fn), (t0, t1), np.concatenate([q0, qd0]),
+                    method=method, t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
+    if not sol.success:
+        raise RuntimeError(f"the integration of {name} stopped at t = {sol.t[-1]:g}: "
+                           f"{sol.message}")
+    q, qd = sol.y[:n].T.copy(), sol.y[n:].T.copy()
+    time = sol.t
+    if tau_fn is None:
+        applied = np.zeros_like(q)
+    else:
+        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd)])
+    qdd = model.forward_dynamics(q, qd, applied, t=time)
+    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
+                      coordinates=[str(c.func) for c in model.system.coordinates], model=model)

@@ -1,0 +1,155 @@
+"""ipywidgets explorers: move a slider, the system is simulated again and redrawn.
+
+In a live kernel `explore` shows sliders and a plot. Its display also carries a
+PNG of the starting plot, which is what the static HTML course pages show in
+the widget's place (the book is configured not to render widget views).
+
+Example:
+    >>> import robodyn as rd
+    >>> ex = rd.widgets.explore(rd.models.pendulum(), {'m': 1.0, 'l': 1.0, 'g': 9.81},
+    ...                         q0=[1.0], t_end=5.0)
+    >>> sorted(ex.sliders)[:2]
+    ['l', 'm']
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+from functools import lru_cache
+
+import ipywidgets as W
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ._validate import check_real, check_state
+from .numeric import bind_parameters
+from .plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
+from .simulate import simulate
+
+__all__ = ["Explorer", "explore"]
+
+_PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
+          "qd": lambda tr, ax: plot_time_series(tr, "qd", ax),
+          "energy": lambda tr, ax: plot_energy(tr, ax),
+          "phase": lambda tr, ax: plot_phase(tr, 0, ax)}
+
+
+class Explorer:
+    """Sliders for parameters and initial state, and the plots they drive.
+
+    Attributes: `sliders` (name -> slider), `widget` (the ipywidgets box),
+    `trajectory` (the latest simulation), `update()` (re-simulate and redraw).
+    """
+
+    def __init__(self, system, params, q0, qd0, t_end, vary, plots, tau):
+        self.system = system
+        self.params = bind_parameters(system, params)
+        n = system.n
+        self.q0 = check_state(q0 if q0 is not None else np.zeros(n), "q0", n, system.name)
+        self.qd0 = check_state(qd0 if qd0 is not None else np.zeros(n), "qd0", n, system.name)
+        self.t_end = check_real(t_end, "t_end")
+        if self.t_end <= 0:
+            raise ValueError(f"t_end must be positive, got {self.t_end}")
+        for p in plots:
+            if p not in _PLOTS:
+                raise ValueError(f"plots has {p!r}; the plots are {sorted(_PLOTS)}")
+        self.plots, self.tau = tuple(plots), tau
+        self.sliders = self._make_sliders(vary)
+        self._model = lru_cache(maxsize=32)(
+            lambda values: system.numeric(dict(zip(self.params, values))))
+        self.output = W.Output()
+        for s in self.sliders.values():
+            s.observe(lambda change: self.update(), names="value")
+        self.widget = W.VBox([W.HBox(list(self.sliders.values()),
+                                     layout=W.Layout(flex_flow="row wrap")), self.output])
+        self.trajectory = None
+        self.update()
+
+    def _make_sliders(self, vary):
+        sliders = {}
+        names = list(self.params) if vary is None else list(vary)
+        for name in names:
+            if name not in self.params:
+                raise ValueError(f"vary names {name!r}, which is not a parameter of "
+                                 f"{self.system.name} ({', '.join(self.params)})")
+            value = self.params[name]
+            low, high = (0.0, 3.0 * value) if value > 0 else (-3.0, 3.0)
+            if vary is not None and vary[name] is not None:
+                low, high = vary[name]
+            sliders[name] = W.FloatSlider(value=value, min=low, max=high,
+                                          step=(high - low) / 100, description=name,
+                                          continuous_update=False)
+        for k, c in enumerate(self.system.coordinates):
+            label = coordinate_label(str(c.func))
+            sliders[f"q0[{k}]"] = W.FloatSlider(
+                value=float(self.q0[k]), min=-np.pi, max=np.pi, step=0.01,
+                description=f"{label}(0)", continuous_update=False)
+        return sliders
+
+    def _current(self):
+        values = []
+        for name, default in self.params.items():
+            value = self.sliders[name].value if name in self.sliders else default
+            if self.system.parameters[name].is_positive:  # a slider at 0 would be refused
+                value = max(value, 1e-3 * abs(default) or 1e-6)
+            values.append(value)
+        q0 = np.array([self.sliders[f"q0[{k}]"].value for k in range(self.system.n)])
+        return tuple(values), q0
+
+    def simulate(self):
+        """Simulate with the slider values; returns the Trajectory."""
+        values, q0 = self._current()
+        return simulate(self._model(values), q0, self.qd0, (0.0, self.t_end), tau=self.tau,
+                        rtol=1e-8, atol=1e-10)
+
+    def figure(self):
+        """A new figure of the current simulation (closed from pyplot: the caller owns it)."""
+        self.trajectory = self.simulate()
+        fig, axes = plt.subplots(1, len(self.plots), figsize=(4.2 * len(self.plots), 3.0),
+                                 layout="constrained", squeeze=False)
+        for ax, p in zip(axes[0], self.plots):
+            _PLOTS[p](self.trajectory, ax)
+        plt.close(fig)
+        return fig
+
+    def update(self):
+        """Re-simulate and redraw into the widget's output area."""
+        fig = self.figure()
+        with self.output:
+            self.output.clear_output(wait=True)
+            from IPython.display import display
+            display(fig)
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
+        buffer = io.BytesIO()
+        self.figure().savefig(buffer, format="png", dpi=80)
+        bundle["image/png"] = base64.b64encode(buffer.getvalue()).decode("ascii")
+        bundle["text/plain"] = f"<Explorer of {self.system.name}: sliders " \
+                               f"{', '.join(self.sliders)}>"
+        return bundle
+
+
+def explore(system, params, q0=None, qd0=None, t_end=10.0, vary=None,
+            plots=("q", "energy"), tau=None):
+    """An interactive explorer of `system`: sliders for parameters and q(0), live plots.
+
+    Args:
+        system: a LagrangianSystem.
+        params: the starting value of every parameter, by name.
+        q0, qd0: starting state (zeros by default); the sliders set q(0).
+        t_end: simulated time span [s].
+        vary: which parameters get sliders, as a list of names or a dict
+            name -> (min, max); default: all, from 0 to three times the value.
+        plots: any of 'q', 'qd', 'energy', 'phase'.
+        tau: actuator forces, as for `rd.simulate`.
+
+    Example:
+        >>> import robodyn as rd
+        >>> ex = rd.widgets.explore(rd.models.spring_mass(), {'m': 1.0, 'k': 4.0}, q0=[1.0])
+        >>> ex.sliders['k'].value = 9.0   # the plot follows
+    """
+    if isinstance(vary, (list, tuple)):
+        vary = {name: None for name in vary}
+    return Explorer(system, params, q0, qd0, t_end, vary, plots, tau)
