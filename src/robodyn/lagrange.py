@@ -192,8 +192,12 @@ class LagrangianSystem:
     @property
     def equations_of_motion(self):
         """d/dt ∂L/∂q̇ - ∂L/∂q - Q, one row per coordinate; each row equals τ_i."""
-        return self._cached("eom", lambda: sp.Matrix(
-            [_tidy(a - b - f) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq, self.forces)]))
+        def build():
+            rows = [_tidy(a - b - f) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq,
+                                                          self.forces)]
+            # group by accelerations: (I + m r²) θ̈ reads better than I θ̈ + m r² θ̈
+            return sp.Matrix([sp.collect(r, self.accelerations) for r in rows])
+        return self._cached("eom", build)
 
     @property
     def mass_matrix(self):

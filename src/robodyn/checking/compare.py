@@ -233,14 +233,14 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
                      f"{_describe_shape(_shape(exp))} is expected.", diagnosis="wrong shape")
 
     exp_symbols, exp_funcs = _unknowns(exp)
+    # a student's Symbol('m') is the exercise's m, whatever assumptions either was made with
+    by_name = {s.name: s for s in exp_symbols}
+    ans = ans.xreplace({s: by_name[s.name] for s in ans.free_symbols
+                        if s.name in by_name and s != by_name[s.name]})
     ans_symbols, ans_funcs = _unknowns(ans)
-    known_names = {s.name for s in exp_symbols}
+    known_names = set(by_name)
     strangers = sorted(s.name for s in ans_symbols - exp_symbols)
     if strangers:
-        same_name = [n for n in strangers if n in known_names]
-        if same_name:
-            return _fail(f"{Cap} uses a symbol {same_name[0]} made with other assumptions than "
-                         "the exercise's: use the exercise's own symbols.", status="invalid")
         known = ", ".join(sorted(known_names | {str(f) for f in exp_funcs
                                                 if isinstance(f, AppliedUndef)}))
         return _fail(f"{Cap} uses {', '.join(strangers)}, which this exercise does not know "

@@ -1,0 +1,11 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: Lectures
+    chapters:
+      - file: lectures/01_why_dynamics
+      - file: lectures/02_one_dof_systems
+      - file: lectures/03_pendulum
+  - caption: Reference
+    chapters:
+      - file: book/notation

@@ -1,0 +1,109 @@
+"""The exercise registry: every checked exercise of the course, by lecture.
+
+An exercise knows its right answer and the known wrong ones; the notebook only
+calls ``ex.<name>.check(answer)``, so the expected answer never appears in a
+student's copy.
+
+Example:
+    >>> import robodyn as rd
+    >>> ex = rd.checking.exercises("02")
+    >>> ex.spring_mass_eom.check(None).status
+    'not attempted'
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+
+from .compare import Feedback, compare
+
+__all__ = ["Exercise", "exercises", "register", "all_exercises"]
+
+_REGISTRY: dict[str, dict[str, Exercise]] = {}
+_LECTURE_MODULES = {"01": "lecture01", "02": "lecture02", "03": "lecture03"}
+
+
+@dataclass
+class Exercise:
+    """One checked exercise.
+
+    Args:
+        lecture: the lecture number as two digits, e.g. "03".
+        name: a Python identifier, the attribute name in the registry.
+        title: a short title.
+        expected: a function of no arguments returning the right answer
+            (built lazily, so importing the registry stays cheap).
+        mistakes: a function returning {hint: wrong answer} for known mistakes.
+        hint_text: a nudge that does not give the answer away.
+        solution_text: the worked solution (for the instructor's copy).
+        up_to_sign: accept the answer with the opposite overall sign.
+        check_fn: a custom check(answer) -> Feedback, for answers that are not
+            formulas (numbers with a tolerance, functions); replaces compare.
+    """
+
+    lecture: str
+    name: str
+    title: str
+    expected: object = None
+    mistakes: object = None
+    hint_text: str = ""
+    solution_text: str = ""
+    up_to_sign: bool = False
+    rtol: float = 1e-8
+    check_fn: object = field(default=None, repr=False)
+
+    def check(self, answer) -> Feedback:
+        """Check an answer; never raises. Shows as a pass or fail in the notebook."""
+        try:
+            if self.check_fn is not None:
+                return self.check_fn(answer)
+            wrong = self.mistakes() if self.mistakes else None
+            return compare(answer, self.expected(), mistakes=wrong, up_to_sign=self.up_to_sign,
+                           rtol=self.rtol)
+        except Exception as exc:  # a defect of ours must not look like the student's
+            return Feedback(False, f"The checker could not check this answer "
+                                   f"({type(exc).__name__}); please tell the instructor.",
+                            status="invalid")
+
+    def hint(self) -> str:
+        """A nudge towards the answer."""
+        return self.hint_text or "No hint for this one: re-read the derivation above."
+
+    def solution(self) -> str:
+        """The worked solution (instructor's copy)."""
+        return self.solution_text
+
+
+def register(exercise: Exercise) -> Exercise:
+    """Add an exercise to the registry (called by the lecture modules)."""
+    _REGISTRY.setdefault(exercise.lecture, {})[exercise.name] = exercise
+    return exercise
+
+
+def _load(lecture):
+    module = _LECTURE_MODULES.get(lecture)
+    if module is None:
+        raise ValueError(f"lecture must be one of {sorted(_LECTURE_MODULES)}, got {lecture!r}")
+    importlib.import_module(f".{module}", __package__)
+    return _REGISTRY.get(lecture, {})
+
+
+def exercises(lecture) -> SimpleNamespace:
+    """The exercises of one lecture, as attributes: ``exercises("03").period.check(T)``.
+
+    `lecture` is the number, as "03" or 3.
+    """
+    if isinstance(lecture, int) and not isinstance(lecture, bool):
+        lecture = f"{lecture:02d}"
+    if not isinstance(lecture, str):
+        raise TypeError(f"lecture must be a number like 3 or '03', got {lecture!r}")
+    return SimpleNamespace(**_load(lecture.zfill(2)))
+
+
+def all_exercises() -> list[Exercise]:
+    """Every registered exercise of every lecture."""
+    for lecture in _LECTURE_MODULES:
+        _load(lecture)
+    return [ex for lec in sorted(_REGISTRY) for ex in _REGISTRY[lec].values()]

@@ -1,0 +1,39 @@
+"""Execute lecture notebooks top to bottom in a fresh kernel and store their outputs.
+
+Usage: python tools/run_notebooks.py lectures/*.ipynb
+
+This is how the committed outputs are made (nbval then checks that a fresh run
+still gives exactly them). Widget state is not stored: the book shows the
+explorer's static PNG instead.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+from nbclient import NotebookClient
+
+
+def run(path: Path) -> float:
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    nb.metadata.pop("widgets", None)
+    start = time.perf_counter()
+    NotebookClient(nb, timeout=300, kernel_name="python3", store_widget_state=False,
+                   resources={"metadata": {"path": str(path.parent)}}).execute()
+    elapsed = time.perf_counter() - start
+    nb.metadata.pop("widgets", None)
+    nbformat.write(nb, path)
+    return elapsed
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for arg in sys.argv[1:]:
+        print(f"{arg}: {run(Path(arg)):.1f} s")
