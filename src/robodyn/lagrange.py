@@ -32,13 +32,16 @@ t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics
 __all__ = ["LagrangianSystem", "dynamicsymbols", "t"]
 
 
-def _tidy(expr):
+def _tidy(expr, n=1):
     """A cheap tidy-up for display: expand, then collect trigonometric identities.
 
-    Only used on small expressions (1-3 coordinates); it never changes the value.
+    `trigsimp` only runs for systems of one or two coordinates and small
+    expressions: its cost grows fast and varies run to run, so larger systems
+    keep the expanded form (models.planar_arm builds its compact form directly).
+    It never changes the value.
     """
     expr = sp.expand(expr)
-    if sp.count_ops(expr) > 400:  # trigsimp cost grows fast; leave big ones expanded
+    if n > 2 or sp.count_ops(expr) > 200:
         return expr
     return sp.factor_terms(sp.trigsimp(expr))
 
@@ -114,8 +117,8 @@ class LagrangianSystem:
                 "coordinates must be a non-empty list of functions of time such as "
                 f"dynamicsymbols('q1 q2'), got {coordinates!r}")
         for i, q in enumerate(coordinates):
-            ok = (isinstance(q, sp.Function) or isinstance(q, sp.core.function.AppliedUndef)) \
-                and q.args == (t,)
+            # an undefined function of t only: sin(t) is a Function of t too, but not a coordinate
+            ok = isinstance(q, sp.core.function.AppliedUndef) and q.args == (t,)
             if not ok:
                 raise TypeError(
                     f"coordinates[{i}] must be a function of time t made with "
@@ -175,26 +178,26 @@ class LagrangianSystem:
     def dL_dqdot(self):
         """∂L/∂q̇, one row per coordinate (the generalized momenta)."""
         return self._cached("dL_dqdot", lambda: sp.Matrix(
-            [_tidy(self.lagrangian.diff(v)) for v in self.velocities]))
+            [_tidy(self.lagrangian.diff(v), self.n) for v in self.velocities]))
 
     @property
     def ddt_dL_dqdot(self):
         """d/dt ∂L/∂q̇, one row per coordinate."""
         return self._cached("ddt", lambda: sp.Matrix(
-            [_tidy(p.diff(t)) for p in self.dL_dqdot]))
+            [_tidy(p.diff(t), self.n) for p in self.dL_dqdot]))
 
     @property
     def dL_dq(self):
         """∂L/∂q, one row per coordinate."""
         return self._cached("dL_dq", lambda: sp.Matrix(
-            [_tidy(self.lagrangian.diff(q)) for q in self.coordinates]))
+            [_tidy(self.lagrangian.diff(q), self.n) for q in self.coordinates]))
 
     @property
     def equations_of_motion(self):
         """d/dt ∂L/∂q̇ - ∂L/∂q - Q, one row per coordinate; each row equals τ_i."""
         def build():
-            rows = [_tidy(a - b - f) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq,
-                                                          self.forces)]
+            rows = [_tidy(a - b - f, self.n) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq,
+                                                          self.forces, strict=True)]
             # group by accelerations: (I + m r²) θ̈ reads better than I θ̈ + m r² θ̈
             return sp.Matrix([sp.collect(r, self.accelerations) for r in rows])
         return self._cached("eom", build)
@@ -210,24 +213,28 @@ class LagrangianSystem:
         for i in range(n):
             dTi = self.kinetic.diff(v[i])
             for j in range(i, n):
-                M[i, j] = M[j, i] = _tidy(dTi.diff(v[j]))
+                M[i, j] = M[j, i] = _tidy(dTi.diff(v[j]), self.n)
         for entry in M:
             if any(entry.has(d) for d in v):
                 raise ValueError(
                     f"kinetic must be quadratic in the velocities, but its Hessian in q̇ still "
                     f"depends on them: {entry}")
-        rest = sp.expand(self.kinetic - (sp.Matrix(v).T * M * sp.Matrix(v))[0] / 2)
-        if rest != 0 and _tidy(rest) != 0:
+        # With a constant Hessian in q̇, T is quadratic iff its constant and linear parts
+        # in q̇ vanish; both are exact, cheap substitutions (no simplification needed).
+        at_rest = {d: 0 for d in v}
+        extra = [sp.expand(self.kinetic.xreplace(at_rest))] + \
+            [sp.expand(self.kinetic.diff(d).xreplace(at_rest)) for d in v]
+        if any(e != 0 for e in extra):
             raise ValueError(
                 "kinetic must be a quadratic form ½ q̇ᵀ M q̇ in the velocities (a natural "
-                f"system); it has the extra terms {_tidy(rest)}")
+                "system); it has terms of order 0 or 1 in the velocities")
         return M
 
     @property
     def gravity_vector(self):
         """G(q) = ∂V/∂q."""
         return self._cached("G", lambda: sp.Matrix(
-            [_tidy(self.potential.diff(q)) for q in self.coordinates]))
+            [_tidy(self.potential.diff(q), self.n) for q in self.coordinates]))
 
     @property
     def christoffel_symbols(self):
@@ -237,7 +244,7 @@ class LagrangianSystem:
     def _build_christoffel(self):
         n, q, M = self.n, self.coordinates, self.mass_matrix
         dM = [M.diff(qi) for qi in q]  # dM[i][k, j] = ∂M_kj/∂q_i
-        return [[[_tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2) for j in range(n)]
+        return [[[_tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2, self.n) for j in range(n)]
                  for i in range(n)] for k in range(n)]
 
     @property
@@ -246,7 +253,7 @@ class LagrangianSystem:
         def build():
             n, v, gam = self.n, self.velocities, self.christoffel_symbols
             return sp.Matrix(n, n, lambda k, j: _tidy(sum(gam[k][i][j] * v[i]
-                                                          for i in range(n))))
+                                                          for i in range(n)), self.n))
         return self._cached("C", build)
 
     @property
@@ -318,7 +325,7 @@ class Derivation:
         sys = self.system
         lx = vlatex
         rows = [(r"L = T - V", lx(sys.lagrangian))]
-        for i, (q, v) in enumerate(zip(sys.coordinates, sys.velocities)):
+        for i, (q, v) in enumerate(zip(sys.coordinates, sys.velocities, strict=True)):
             qs, vs = lx(q), lx(v)
             rows.append((rf"\frac{{\partial L}}{{\partial {vs}}}", lx(sys.dL_dqdot[i])))
             rows.append((rf"\frac{{d}}{{dt}}\frac{{\partial L}}{{\partial {vs}}}",
