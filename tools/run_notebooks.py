@@ -4,7 +4,7 @@ Usage: python tools/run_notebooks.py lectures/*.ipynb
 
 This is how the committed outputs are made (nbval then checks that a fresh run
 still gives exactly them). Widget state is not stored: the book shows the
-explorer's static PNG instead.
+explorer's static PNG instead (the state nbclient records is dropped before saving).
 """
 
 from __future__ import annotations
@@ -22,9 +22,11 @@ def run(path: Path) -> float:
     for cell in nb.cells:
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
+        cell.metadata.pop("execution", None)  # timing stamps would differ on every run
     nb.metadata.pop("widgets", None)
     start = time.perf_counter()
-    NotebookClient(nb, timeout=300, kernel_name="python3", store_widget_state=False,
+    NotebookClient(nb, timeout=300, kernel_name="python3", store_widget_state=True,
+                   record_timing=False,
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     elapsed = time.perf_counter() - start
     nb.metadata.pop("widgets", None)

@@ -99,6 +99,11 @@ class LagrangianSystem:
                     f"forces has {len(forces)} entries but {self.name} has {n} coordinates")
             self.forces = sp.Matrix([check_expression(f, f"forces[{i}]")
                                      for i, f in enumerate(forces)])
+            for i, f in enumerate(self.forces):
+                if any(f.has(a) for a in self.accelerations):
+                    raise ValueError(
+                        f"forces[{i}] depends on an acceleration ({f}): a generalized force "
+                        "may depend on q, q̇ and t; inertia belongs in the kinetic energy")
         if constraints is not None:
             raise NotImplementedError(
                 "constraints are not supported yet: LagrangianSystem takes constraints=None")
@@ -137,6 +142,13 @@ class LagrangianSystem:
     def _collect_parameters(self, parameters):
         exprs = [self.kinetic, self.potential, *self.forces]
         found = set().union(*(e.free_symbols for e in exprs)) - {t}
+        names = sorted(s.name for s in found)
+        twins = sorted({n for n in names if names.count(n) > 1})
+        if twins:  # e.g. Symbol('m') in T and Symbol('m', positive=True) in V
+            raise ValueError(
+                f"the energies or forces use two different symbols named {twins[0]!r} (made "
+                "with different assumptions, e.g. Symbol('m') and Symbol('m', positive=True)); "
+                "make each parameter once and use it everywhere")
         if parameters is None:
             symbols = sorted(found, key=lambda s: s.name)
         else:

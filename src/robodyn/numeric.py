@@ -92,8 +92,9 @@ class NumericModel:
 
         def plain(expr):
             # q(t), q̇(t) -> plain symbols; parameters -> numbers.
-            expr = sp.sympify(expr).xreplace(dict(zip(system.velocities, self._qd)))
-            return expr.xreplace(dict(zip(system.coordinates, self._q))).xreplace(values)
+            to_q = dict(zip(system.coordinates, self._q, strict=True))
+            expr = sp.sympify(expr).xreplace(dict(zip(system.velocities, self._qd, strict=True)))
+            return expr.xreplace(to_q).xreplace(values)
 
         M = [plain(e) for e in system.mass_matrix]
         C = [plain(e) for e in system.coriolis_matrix]

@@ -12,6 +12,7 @@ Example:
 
 from __future__ import annotations
 
+import matplotlib.axes
 import matplotlib.pyplot as plt
 import numpy as np
 import sympy as sp
@@ -33,6 +34,8 @@ def coordinate_label(name, order=0):
 def _axes(ax):
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 3.2), layout="constrained")
+    elif not isinstance(ax, matplotlib.axes.Axes):
+        raise TypeError(f"ax must be a matplotlib Axes or None, got {type(ax).__name__}")
     return ax
 
 
@@ -107,7 +110,8 @@ def plot_phase(traj, coordinate=0, ax=None):
         if coordinate not in names:
             raise ValueError(f"coordinate {coordinate!r} is not one of {names}")
         k = names.index(coordinate)
-    elif isinstance(coordinate, (int, np.integer)) and 0 <= coordinate < len(names):
+    elif isinstance(coordinate, (int, np.integer)) and not isinstance(coordinate, bool) \
+            and 0 <= coordinate < len(names):
         k = int(coordinate)
     else:
         raise ValueError(f"coordinate must be a name in {names} or an index below "

@@ -76,7 +76,11 @@ def _checked_tau(tau_fn, n, t0, q0, qd0):
         raise ValueError(f"tau(t, q, qd) must return {n} numbers, returned shape {value.shape}")
 
     def wrapped(time, q, qd):
-        return np.reshape(np.asarray(tau_fn(time, q, qd), dtype=float), n)
+        value = np.asarray(tau_fn(time, q, qd), dtype=float)
+        if value.size != n:  # it was right at t0 but changed later
+            raise ValueError(f"tau(t, q, qd) must return {n} numbers, returned shape "
+                             f"{value.shape} at t = {time:g}")
+        return value.reshape(n)
     return wrapped
 
 
@@ -154,7 +158,7 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     if tau_fn is None:
         applied = np.zeros_like(q)
     else:
-        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd)])
+        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd, strict=True)])
     qdd = model.forward_dynamics(q, qd, applied, t=time)
     return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)

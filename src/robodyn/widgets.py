@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ._validate import check_real, check_state
+from .lagrange import LagrangianSystem
 from .numeric import bind_parameters
 from .plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
 from .simulate import simulate
@@ -43,6 +44,8 @@ class Explorer:
     """
 
     def __init__(self, system, params, q0, qd0, t_end, vary, plots, tau):
+        if not isinstance(system, LagrangianSystem):
+            raise TypeError(f"system must be a LagrangianSystem, got {type(system).__name__}")
         self.system = system
         self.params = bind_parameters(system, params)
         n = system.n
@@ -51,13 +54,15 @@ class Explorer:
         self.t_end = check_real(t_end, "t_end")
         if self.t_end <= 0:
             raise ValueError(f"t_end must be positive, got {self.t_end}")
+        if isinstance(plots, str):
+            plots = (plots,)
         for p in plots:
             if p not in _PLOTS:
                 raise ValueError(f"plots has {p!r}; the plots are {sorted(_PLOTS)}")
         self.plots, self.tau = tuple(plots), tau
         self.sliders = self._make_sliders(vary)
         self._model = lru_cache(maxsize=32)(
-            lambda values: system.numeric(dict(zip(self.params, values))))
+            lambda values: system.numeric(dict(zip(self.params, values, strict=True))))
         self.output = W.Output()
         for s in self.sliders.values():
             s.observe(lambda change: self.update(), names="value")
@@ -76,14 +81,25 @@ class Explorer:
             value = self.params[name]
             low, high = (0.0, 3.0 * value) if value > 0 else (-3.0, 3.0)
             if vary is not None and vary[name] is not None:
-                low, high = vary[name]
+                try:
+                    low, high = (check_real(v, f"vary[{name!r}]") for v in vary[name])
+                except (TypeError, ValueError):
+                    raise ValueError(f"vary[{name!r}] must be a pair (min, max) of numbers, "
+                                     f"got {vary[name]!r}") from None
+                if not low < high:
+                    raise ValueError(f"vary[{name!r}] must be (min, max) with min < max, "
+                                     f"got {vary[name]!r}")
+                if not low <= value <= high:  # the slider would silently clip it
+                    raise ValueError(f"params[{name!r}] = {value:g} lies outside "
+                                     f"vary[{name!r}] = {vary[name]!r}")
             sliders[name] = W.FloatSlider(value=value, min=low, max=high,
                                           step=(high - low) / 100, description=name,
                                           continuous_update=False)
         for k, c in enumerate(self.system.coordinates):
             label = coordinate_label(str(c.func))
+            reach = max(np.pi, 2 * abs(float(self.q0[k])))  # the slider must hold q0
             sliders[f"q0[{k}]"] = W.FloatSlider(
-                value=float(self.q0[k]), min=-np.pi, max=np.pi, step=0.01,
+                value=float(self.q0[k]), min=-reach, max=reach, step=0.01,
                 description=f"{label}(0)", continuous_update=False)
         return sliders
 
@@ -108,7 +124,7 @@ class Explorer:
         self.trajectory = self.simulate()
         fig, axes = plt.subplots(1, len(self.plots), figsize=(4.2 * len(self.plots), 3.0),
                                  layout="constrained", squeeze=False)
-        for ax, p in zip(axes[0], self.plots):
+        for ax, p in zip(axes[0], self.plots, strict=True):
             _PLOTS[p](self.trajectory, ax)
         plt.close(fig)
         return fig
@@ -150,6 +166,11 @@ def explore(system, params, q0=None, qd0=None, t_end=10.0, vary=None,
         >>> ex = rd.widgets.explore(rd.models.spring_mass(), {'m': 1.0, 'k': 4.0}, q0=[1.0])
         >>> ex.sliders['k'].value = 9.0   # the plot follows
     """
+    if isinstance(vary, str):
+        vary = [vary]
     if isinstance(vary, (list, tuple)):
         vary = {name: None for name in vary}
+    elif vary is not None and not isinstance(vary, dict):
+        raise TypeError(f"vary must be a list of parameter names or a dict name -> (min, max), "
+                        f"got {type(vary).__name__}")
     return Explorer(system, params, q0, qd0, t_end, vary, plots, tau)

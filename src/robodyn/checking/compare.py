@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import html
 import random
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -85,6 +86,21 @@ def _fail(message, status="incorrect", diagnosis=None):
     return Feedback(False, message, status=status, diagnosis=diagnosis)
 
 
+def _has_text(value):
+    """Whether a (nested) list or tuple holds a string anywhere."""
+    if isinstance(value, (str, bytes)):
+        return True
+    return isinstance(value, (list, tuple)) and any(_has_text(v) for v in value)
+
+
+def _matrix(value):
+    """sp.Matrix(value), without sympy's deprecation warning for non-Expr entries (which
+    are reported to the student instead)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return sp.Matrix(value)
+
+
 def _as_sympy(value, what):
     """Turn an answer into a sympy Matrix or scalar; return (object, None) or (None, message)."""
     if isinstance(value, sp.Equality):
@@ -94,12 +110,15 @@ def _as_sympy(value, what):
     if isinstance(value, np.ndarray):
         value = value.tolist()
     if isinstance(value, (list, tuple)):
+        if _has_text(value):  # sympy would parse the strings: text is not a formula
+            return None, (f"{what} holds a string (text in quotes). Write each entry as a "
+                          "sympy formula built from the exercise's symbols, without quotes.")
         try:
-            value = sp.Matrix(value)
+            value = _matrix(value)
         except Exception:
             return None, f"{what} is a list that is not a vector or a matrix of formulas."
     if isinstance(value, sp.MatrixBase):
-        value = sp.Matrix(value)
+        value = _matrix(value)
         for entry in value:
             if not isinstance(entry, sp.Expr):
                 return None, f"{what} has an entry that is not a formula: {entry!r}."
@@ -195,7 +214,8 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
     try:
         return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what)
     except Exception as exc:  # the checker answers; it does not raise at a student
-        return _fail(f"{what} could not be checked ({type(exc).__name__}: {exc}). "
+        cap = str(what)[:1].upper() + str(what)[1:]
+        return _fail(f"{cap} could not be checked ({type(exc).__name__}: {exc}). "
                      "Write it as a sympy formula in the exercise's symbols.", status="invalid")
 
 
@@ -233,13 +253,19 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
                      f"{_describe_shape(_shape(exp))} is expected.", diagnosis="wrong shape")
 
     exp_symbols, exp_funcs = _unknowns(exp)
+    wrong = {}  # the listed mistakes, whose symbols an answer may use too
+    for hint, expr in (mistakes or {}).items():
+        w, problem = _as_sympy(expr, "a listed mistake")
+        if problem is None and _shape(w) == _shape(exp):
+            wrong[hint] = w
+    mistake_symbols = set().union(*(w.free_symbols for w in wrong.values())) - exp_symbols
     # a student's Symbol('m') is the exercise's m, whatever assumptions either was made with
-    by_name = {s.name: s for s in exp_symbols}
+    by_name = {s.name: s for s in exp_symbols | mistake_symbols}
     ans = ans.xreplace({s: by_name[s.name] for s in ans.free_symbols
                         if s.name in by_name and s != by_name[s.name]})
     ans_symbols, ans_funcs = _unknowns(ans)
-    known_names = set(by_name)
-    strangers = sorted(s.name for s in ans_symbols - exp_symbols)
+    known_names = {s.name for s in exp_symbols}
+    strangers = sorted(s.name for s in ans_symbols - exp_symbols - mistake_symbols)
     if strangers:
         known = ", ".join(sorted(known_names | {str(f) for f in exp_funcs
                                                 if isinstance(f, AppliedUndef)}))
@@ -254,14 +280,9 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
     rng = random.Random(seed)
     symbols = exp_symbols | ans_symbols
     funcs = exp_funcs | ans_funcs
-    mistakes = mistakes or {}
-    wrong = {}
-    for hint, expr in mistakes.items():
-        w, problem = _as_sympy(expr, "a listed mistake")
-        if problem is None and _shape(w) == _shape(exp):
-            wrong[hint] = w
-            symbols |= w.free_symbols
-            funcs |= set(w.atoms(AppliedUndef)) | set(w.atoms(sp.Derivative))
+    for w in wrong.values():
+        symbols |= w.free_symbols
+        funcs |= set(w.atoms(AppliedUndef)) | set(w.atoms(sp.Derivative))
     points = [_random_point(symbols, funcs, rng) for _ in range(samples)]
     a_vals, e_vals = [], []
     for point, fpoint in points:

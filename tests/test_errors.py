@@ -1,0 +1,304 @@
+"""Bad input raises ValueError or TypeError with a message that names the argument."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import robodyn as rd
+
+t = rd.t
+PEND = {"m": 1.0, "l": 1.0, "g": 9.81}
+x = rd.dynamicsymbols("x")
+m, k = sp.symbols("m k", positive=True)
+T_X, V_X = m * x.diff(t) ** 2 / 2, k * x ** 2 / 2
+
+
+@pytest.fixture(scope="module")
+def pend():
+    return rd.models.pendulum()
+
+
+def sim(system, q0=(0.5,), qd0=(0.0,), t_span=(0, 0.1), **kw):
+    kw.setdefault("params", PEND)
+    return rd.simulate(system, q0, qd0, t_span, **kw)
+
+
+# -- simulate -------------------------------------------------------------------------
+def test_q0_of_the_wrong_length(pend):
+    with pytest.raises(ValueError, match=r"^q0 has 3 entries but the pendulum has 1 coordinates"):
+        sim(pend, q0=[0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match=r"qd0 has 2 entries but the pendulum has 1"):
+        sim(pend, qd0=[0.0, 0.0])
+
+
+def test_q0_of_the_wrong_length_for_two_coordinates(arm, arm_params):
+    with pytest.raises(ValueError, match=r"q0 has 3 entries but the 2R arm has 2 coordinates"):
+        rd.simulate(arm.system, [0, 0, 0], [0, 0], (0, 1), params=arm_params)
+    with pytest.raises(ValueError, match=r"q0 and qd0 must be single states"):
+        rd.simulate(arm.system, np.zeros((4, 2)), [0, 0], (0, 1), params=arm_params)
+
+
+@pytest.mark.parametrize("q0, what", [([np.nan], "q0"), ([np.inf], "q0")])
+def test_nan_in_the_initial_state(pend, q0, what):
+    with pytest.raises(ValueError, match=rf"^{what} contains a NaN or infinite value"):
+        sim(pend, q0=q0)
+    with pytest.raises(ValueError, match=r"^qd0 contains a NaN"):
+        sim(pend, qd0=q0)
+
+
+@pytest.mark.parametrize("q0", [["a"], [None], "x", [[1.0], [2.0]], np.zeros((1, 1, 1))])
+def test_q0_that_is_not_numbers(pend, q0):
+    with pytest.raises((TypeError, ValueError), match=r"^q0"):
+        sim(pend, q0=q0)
+
+
+def test_decreasing_or_empty_t_span(pend):
+    with pytest.raises(ValueError, match=r"^t_span must increase \(t1 > t0\), got \(1, 0\)"):
+        sim(pend, t_span=(1, 0))
+    with pytest.raises(ValueError, match=r"^t_span must increase"):
+        sim(pend, t_span=(2, 2))
+
+
+@pytest.mark.parametrize("t_span", [5, (0, 1, 2), (1,), None, [[0, 1]]])
+def test_t_span_not_a_pair(pend, t_span):
+    with pytest.raises((TypeError, ValueError), match=r"^t_span"):
+        sim(pend, t_span=t_span)
+
+
+@pytest.mark.parametrize("t_span, which", [(("a", 1), r"t_span\[0\]"),
+                                           ((0, np.inf), r"t_span\[1\]"),
+                                           ((0, np.nan), r"t_span\[1\]")])
+def test_t_span_entries_not_finite_numbers(pend, t_span, which):
+    with pytest.raises((TypeError, ValueError), match=rf"^{which} must be"):
+        sim(pend, t_span=t_span)
+
+
+def test_unknown_parameter_name(pend):
+    with pytest.raises(ValueError, match=r"^params has unknown name 'k'; the parameters of "
+                                         r"the pendulum are m, l, g"):
+        sim(pend, params={**PEND, "k": 2.0})
+    with pytest.raises(ValueError, match=r"^params has unknown names 'a', 'b'"):
+        sim(pend, params={**PEND, "a": 1, "b": 2})
+
+
+def test_missing_parameter(pend):
+    with pytest.raises(ValueError, match=r"^params is missing 'g'; the pendulum needs m, l, g"):
+        sim(pend, params={"m": 1.0, "l": 1.0})
+    with pytest.raises(ValueError, match=r"^params is missing 'm', 'l', 'g'"):
+        sim(pend, params=None)
+
+
+@pytest.mark.parametrize("value", ["heavy", None, [1.0], 1 + 2j, True, sp.Symbol("z")])
+def test_non_numeric_parameter_value(pend, value):
+    with pytest.raises(TypeError, match=r"^params\['m'\] must be a real number"):
+        sim(pend, params={**PEND, "m": value})
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf])
+def test_non_finite_parameter_value(pend, value):
+    with pytest.raises(ValueError, match=r"^params\['l'\] must be finite"):
+        sim(pend, params={**PEND, "l": value})
+
+
+@pytest.mark.parametrize("value", [-1.0, 0])
+def test_non_positive_value_for_a_positive_parameter(pend, value):
+    with pytest.raises(ValueError, match=r"^params\['l'\] must be positive"):
+        sim(pend, params={**PEND, "l": value})
+
+
+def test_negative_damping():
+    with pytest.raises(ValueError, match=r"^params\['c'\] must not be negative, got -0.1"):
+        sim(rd.models.pendulum(damping=True), params={**PEND, "c": -0.1})
+
+
+def test_params_not_a_dict_or_bad_keys(pend):
+    with pytest.raises(TypeError, match=r"^params must be a dict"):
+        sim(pend, params=[1.0, 1.0, 9.81])
+    with pytest.raises(TypeError, match=r"^params keys must be parameter names"):
+        sim(pend, params={1: 1.0, "l": 1.0, "g": 9.81})
+
+
+def test_tau_function_returning_the_wrong_length(pend):
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 numbers, "
+                                         r"returned shape \(2,\)"):
+        sim(pend, tau=lambda time, q, qd: [1.0, 2.0])
+
+
+def test_tau_function_changing_its_length_later(pend):
+    def tau(time, q, qd):
+        return [0.0] if time < 0.05 else [0.0, 0.0]
+
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 numbers, "
+                                         r"returned shape \(2,\) at t = "):
+        sim(pend, tau=tau)
+
+
+def test_tau_function_that_raises(pend):
+    def tau(time, q, qd):
+        return [1.0 / 0.0]
+
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) raised ZeroDivisionError: "
+                                         r"float division by zero when called at t = 0"):
+        sim(pend, tau=tau)
+
+
+def test_tau_function_with_the_wrong_signature(pend):
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) raised TypeError"):
+        sim(pend, tau=lambda time: [0.0])
+
+
+@pytest.mark.parametrize("tau, error, text", [
+    ([1.0, 2.0], ValueError, r"^tau has 2 entries but the pendulum has 1 coordinates"),
+    ("x", TypeError, r"^tau must be an array of 1 real numbers"),
+    ([np.nan], ValueError, r"^tau contains a NaN"),
+    (np.zeros((3, 1)), ValueError, r"^tau must be 1 numbers or a function"),
+])
+def test_constant_tau_that_is_wrong(pend, tau, error, text):
+    with pytest.raises(error, match=text):
+        sim(pend, tau=tau)
+
+
+@pytest.mark.parametrize("system", ["pendulum", None, 3, sp.Symbol("x")])
+def test_wrong_system_type_for_simulate(system):
+    with pytest.raises(TypeError, match=r"^system must be a LagrangianSystem or a NumericModel"
+                                        rf", got {type(system).__name__}"):
+        sim(system)
+
+
+def test_params_given_with_a_numeric_model(pend):
+    num = pend.numeric(PEND)
+    with pytest.raises(ValueError, match=r"^params must be None when system is a "
+                                         r"NumericModel"):
+        sim(num, params=PEND)
+    sim(num, params=None)  # fine without
+
+
+@pytest.mark.parametrize("t_eval", [[0.05, 0.01], [0.0, 0.2], [-0.1, 0.05], [0.0, 0.0]])
+def test_t_eval_outside_or_not_increasing(pend, t_eval):
+    with pytest.raises(ValueError, match=r"^t_eval must increase and lie inside t_span"):
+        sim(pend, t_eval=t_eval)
+
+
+@pytest.mark.parametrize("t_eval", [[], [[0.0, 0.1]]])
+def test_t_eval_of_the_wrong_shape(pend, t_eval):
+    with pytest.raises(ValueError, match=r"^t_eval must be a 1-D array"):
+        sim(pend, t_eval=t_eval)
+
+
+@pytest.mark.parametrize("name", ["rtol", "atol"])
+def test_bad_tolerances(pend, name):
+    with pytest.raises(ValueError, match=rf"^{name} must be positive"):
+        sim(pend, **{name: -1e-3})
+    with pytest.raises(TypeError, match=rf"^{name} must be a real number"):
+        sim(pend, **{name: "tight"})
+
+
+# -- LagrangianSystem -----------------------------------------------------------------
+@pytest.mark.parametrize("coordinates", [[sp.Symbol("x")], [sp.sin(t)], [x.diff(t)],
+                                         [sp.Function("x")(t, sp.Symbol("s"))],
+                                         [sp.Function("x")(sp.Symbol("tau"))], ["x"], [1]])
+def test_coordinates_not_functions_of_time(coordinates):
+    with pytest.raises(TypeError, match=r"^coordinates\[0\] must be a function of time t "
+                                        r"made with dynamicsymbols"):
+        rd.LagrangianSystem(coordinates, T_X, V_X)
+
+
+@pytest.mark.parametrize("coordinates", [[], None, "x", 3])
+def test_coordinates_not_a_list(coordinates):
+    with pytest.raises(TypeError, match=r"^coordinates must be a non-empty list"):
+        rd.LagrangianSystem(coordinates, T_X, V_X)
+
+
+def test_repeated_coordinate():
+    with pytest.raises(ValueError, match=r"^coordinates has a repeated entry"):
+        rd.LagrangianSystem([x, x], T_X, V_X)
+
+
+@pytest.mark.parametrize("kinetic, text", [
+    ("m*x'**2/2", r"^kinetic must be a sympy expression, got the string"),
+    (None, r"^kinetic must be a sympy expression, got NoneType"),
+    (lambda: 0, r"^kinetic must be a sympy expression, got function"),
+    ([T_X], r"^kinetic must be a scalar expression, got list"),
+    (sp.Matrix([T_X]), r"^kinetic must be a scalar expression"),
+    (sp.Eq(sp.Symbol("T"), T_X), r"^kinetic must be an expression, not an equation"),
+])
+def test_kinetic_not_an_expression(kinetic, text):
+    with pytest.raises(TypeError, match=text):
+        rd.LagrangianSystem([x], kinetic, V_X)
+
+
+def test_potential_not_an_expression_or_not_finite():
+    with pytest.raises(TypeError, match=r"^potential must be a sympy expression"):
+        rd.LagrangianSystem([x], T_X, "k*x**2/2")
+    with pytest.raises(ValueError, match=r"^potential is not finite"):
+        rd.LagrangianSystem([x], T_X, sp.zoo * x)
+
+
+def test_potential_depending_on_velocities():
+    with pytest.raises(ValueError, match=r"^potential must depend on the coordinates only"):
+        rd.LagrangianSystem([x], T_X, V_X + x.diff(t))
+
+
+def test_kinetic_not_quadratic_in_the_velocities():
+    with pytest.raises(ValueError, match=r"^kinetic must be quadratic in the velocities"):
+        _ = rd.LagrangianSystem([x], x.diff(t) ** 4, V_X).mass_matrix
+    with pytest.raises(ValueError, match=r"^kinetic must be a quadratic form"):
+        _ = rd.LagrangianSystem([x], T_X + m * x.diff(t), V_X).mass_matrix
+
+
+@pytest.mark.parametrize("forces", [[0, 0], [], (1, 2, 3)])
+def test_forces_of_the_wrong_length(forces):
+    with pytest.raises(ValueError, match=rf"^forces has {len(forces)} entries but the system "
+                                         r"has 1 coordinates"):
+        rd.LagrangianSystem([x], T_X, V_X, forces=forces)
+
+
+def test_forces_of_the_wrong_kind():
+    with pytest.raises(TypeError, match=r"^forces must be a list with one generalized force "
+                                        r"per coordinate, got str"):
+        rd.LagrangianSystem([x], T_X, V_X, forces="-c*x'")
+    with pytest.raises(TypeError, match=r"^forces\[1\] must be a sympy expression"):
+        q1, q2 = rd.dynamicsymbols("q1 q2")
+        rd.LagrangianSystem([q1, q2], T_X.subs(x, q1) + T_X.subs(x, q2), 0, forces=[0, "f"])
+
+
+def test_parameters_argument_checked():
+    with pytest.raises(ValueError, match=r"^parameters does not list k, which the energies"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=[m])
+    with pytest.raises(TypeError, match=r"^parameters must hold sympy Symbols, got 'm'"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=["m", "k"])
+    with pytest.raises(TypeError, match=r"^parameters must be a list"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters="m k")
+
+
+def test_constraints_not_yet_supported():
+    with pytest.raises(NotImplementedError, match=r"constraints"):
+        rd.LagrangianSystem([x], T_X, V_X, constraints=[x])
+
+
+# -- models ---------------------------------------------------------------------------
+@pytest.mark.parametrize("make, option", [(rd.models.pendulum, "damping"),
+                                          (rd.models.pendulum, "rigid_body"),
+                                          (rd.models.spring_mass, "damping"),
+                                          (rd.models.spring_mass, "forcing")])
+@pytest.mark.parametrize("value", [1, "yes", None])
+def test_non_bool_model_options(make, option, value):
+    with pytest.raises(TypeError, match=rf"^{option} must be True or False, got"):
+        make(**{option: value})
+
+
+# -- NumericModel ---------------------------------------------------------------------
+def test_numeric_model_checks_its_states(pend):
+    num = pend.numeric(PEND)
+    with pytest.raises(ValueError, match=r"^q has 2 entries but the pendulum has 1 coordinates"):
+        num.mass_matrix([0.1, 0.2])
+    with pytest.raises(ValueError, match=r"^qd contains a NaN"):
+        num.energy([0.1], [np.nan])
+    with pytest.raises(ValueError, match=r"^q must have shape \(1,\) or \(samples, 1\)"):
+        num.gravity_vector(np.zeros((2, 2, 1)))
+    with pytest.raises(ValueError, match=r"^the sample axes differ: q \(3, 1\), qd \(4, 1\)"):
+        num.inverse_dynamics(np.zeros((3, 1)), np.zeros((4, 1)), [0.0])
+    with pytest.raises(ValueError, match=r"^t must be a number or have one entry per sample"):
+        num.bias(np.zeros((3, 1)), np.zeros((3, 1)), t=[0.0, 1.0])
+    with pytest.raises(TypeError, match=r"^tau must be an array"):
+        num.forward_dynamics([0.0], [0.0], "up")
