@@ -20,7 +20,7 @@ book: $(STAMP)
 	@echo "The course is built: open $(CURDIR)/$(BUILD)/index.html"
 
 test: $(STAMP)
-	$(PY) -m pytest tests
+	$(PY) -m pytest tests -p no:cacheprovider
 	$(PY) -m pytest --nbval lectures --nbval-sanitize-with lectures/sanitize.cfg \
 	    --nbval-cell-timeout=120 -p no:cacheprovider
 	$(VENV)/bin/ruff check src tests tools lectures

@@ -4,7 +4,7 @@ author: "The robodyn course team"
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [".venv/*", "_build/*", "**.ipynb_checkpoints", "README.md"]
+exclude_patterns: [".venv/*", "_build/*", ".pytest_cache/*", ".ruff_cache/*", "**.ipynb_checkpoints", "README.md", "lectures/README.md", "src/*", "tests/*", "tools/*"]
 
 # The notebooks are committed with their outputs (nbval checks that they are
 # exactly what a fresh run produces), so the book renders them as they are.

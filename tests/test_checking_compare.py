@@ -243,7 +243,8 @@ def test_bad_expected_or_options_do_not_raise_either():
     for expected in ["x", None, {}, Hostile()]:
         fb = compare(PEND_EOM, expected)
         assert isinstance(fb, Feedback) and fb.passed is False
-    assert compare(PEND_EOM, PEND_EOM, samples="many").status == "invalid"
+    fb = compare(PEND_EOM, PEND_EOM, samples="many")
+    assert fb.status == "invalid" and fb.message.startswith("Your answer could not be checked")
     assert compare(-PEND_EOM, PEND_EOM, what=3).passed is False
     assert compare(PEND_EOM, PEND_EOM, mistakes=["no"]).status == "invalid"
 

@@ -262,6 +262,18 @@ def test_forces_of_the_wrong_kind():
         rd.LagrangianSystem([q1, q2], T_X.subs(x, q1) + T_X.subs(x, q2), 0, forces=[0, "f"])
 
 
+def test_forces_depending_on_an_acceleration():
+    with pytest.raises(ValueError, match=r"^forces\[0\] depends on an acceleration"):
+        rd.LagrangianSystem([x], T_X, V_X, forces=[-0.1 * x.diff(t, 2)])
+
+
+def test_two_symbols_with_one_name():
+    """Symbol('m') in T and Symbol('m', positive=True) in V would be two parameters 'm'."""
+    with pytest.raises(ValueError, match=r"^the energies or forces use two different symbols "
+                                         r"named 'm'"):
+        rd.LagrangianSystem([x], sp.Symbol("m") * x.diff(t) ** 2 / 2, m * x ** 2 / 2)
+
+
 def test_parameters_argument_checked():
     with pytest.raises(ValueError, match=r"^parameters does not list k, which the energies"):
         rd.LagrangianSystem([x], T_X, V_X, parameters=[m])
