@@ -46,6 +46,13 @@ def _tidy(expr, n=1):
     return sp.factor_terms(sp.trigsimp(expr))
 
 
+def _collect_trig(expr):
+    """Expand (sums inside sin/cos stay whole) and group the terms by their sines and cosines."""
+    expr = sp.expand(expr)
+    trig = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)
+    return sp.collect(expr, trig, func=sp.factor_terms) if trig else sp.factor_terms(expr)
+
+
 class LagrangianSystem:
     """A mechanical system described by its energies.
 
@@ -66,6 +73,11 @@ class LagrangianSystem:
             name -> Symbol; by default every free symbol except t, sorted by
             name.
         name: a short human-readable name used in messages.
+        mass_matrix, gravity_vector: optional closed forms of M(q) and G(q)
+            that the caller has derived (models.planar_arm does, to keep sums of
+            angles together); they are used instead of differentiating T and V,
+            and the equations of motion are then assembled as M q̈ + C q̇ + G - Q.
+            They must agree with T and V: the tests of every model check this.
 
     Example:
         >>> import sympy as sp, robodyn as rd
@@ -76,7 +88,7 @@ class LagrangianSystem:
     """
 
     def __init__(self, coordinates, kinetic, potential, forces=None, constraints=None,
-                 parameters=None, name=None):
+                 parameters=None, name=None, mass_matrix=None, gravity_vector=None):
         self.name = str(name) if name is not None else "the system"
         self.coordinates = self._check_coordinates(coordinates)
         n = len(self.coordinates)
@@ -111,6 +123,14 @@ class LagrangianSystem:
         self._check_potential_is_positional()
         self.parameters = self._collect_parameters(parameters)
         self._cache = {}
+        self._structured = mass_matrix is not None
+        for key, given, shape in (("M", mass_matrix, (n, n)), ("G", gravity_vector, (n, 1))):
+            if given is not None:
+                given = sp.Matrix(given)
+                if given.shape != shape:
+                    raise ValueError(f"{'mass_matrix' if key == 'M' else 'gravity_vector'} "
+                                     f"must have shape {shape}, got {given.shape}")
+                self._cache[key] = given
 
     # -- input checks -------------------------------------------------------
     @staticmethod
@@ -208,6 +228,10 @@ class LagrangianSystem:
     def equations_of_motion(self):
         """d/dt ∂L/∂q̇ - ∂L/∂q - Q, one row per coordinate; each row equals τ_i."""
         def build():
+            if self._structured:  # M q̈ + C q̇ + G - Q, from the closed forms
+                M, C, G = self.mass_matrix, self.coriolis_matrix, self.gravity_vector
+                qdd, qd = sp.Matrix(self.accelerations), sp.Matrix(self.velocities)
+                return M * qdd + C * qd + G - self.forces
             rows = [_tidy(a - b - f, self.n) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq,
                                                           self.forces, strict=True)]
             # group by accelerations: (I + m r²) θ̈ reads better than I θ̈ + m r² θ̈
@@ -256,7 +280,8 @@ class LagrangianSystem:
     def _build_christoffel(self):
         n, q, M = self.n, self.coordinates, self.mass_matrix
         dM = [M.diff(qi) for qi in q]  # dM[i][k, j] = ∂M_kj/∂q_i
-        return [[[_tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2, self.n) for j in range(n)]
+        tidy = _collect_trig if self._structured else (lambda e: _tidy(e, self.n))
+        return [[[tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2) for j in range(n)]
                  for i in range(n)] for k in range(n)]
 
     @property
@@ -264,8 +289,9 @@ class LagrangianSystem:
         """C(q, q̇) with C_kj = Σ_i Γ_kij q̇_i, so that Ṁ - 2C is skew-symmetric."""
         def build():
             n, v, gam = self.n, self.velocities, self.christoffel_symbols
-            return sp.Matrix(n, n, lambda k, j: _tidy(sum(gam[k][i][j] * v[i]
-                                                          for i in range(n)), self.n))
+            tidy = _collect_trig if self._structured else (lambda e: _tidy(e, self.n))
+            return sp.Matrix(n, n, lambda k, j: tidy(sum(gam[k][i][j] * v[i]
+                                                         for i in range(n))))
         return self._cached("C", build)
 
     @property
