@@ -23,7 +23,7 @@ test: $(STAMP)
 	$(PY) -m pytest tests -p no:cacheprovider
 	$(PY) -m pytest --nbval lectures --nbval-sanitize-with lectures/sanitize.cfg \
 	    --nbval-cell-timeout=120 -p no:cacheprovider
-	$(VENV)/bin/ruff check src tests tools lectures
+	$(VENV)/bin/ruff check src tests tools lectures benchmarks
 	rm -rf _build
 	$(VENV)/bin/jupyter-book build . -W -n --keep-going
 
