@@ -191,6 +191,11 @@ class LagrangianSystem:
         return {s.name: s for s in symbols}
 
     # -- the derivation -------------------------------------------------------
+    def _tidy_entry(self, expr):
+        """Tidy a derived entry: group by sines/cosines for closed-form (structured)
+        systems, whose angle sums must stay whole; else the cheap general tidy-up."""
+        return _collect_trig(expr) if self._structured else _tidy(expr, self.n)
+
     def _cached(self, key, build):
         if key not in self._cache:
             self._cache[key] = build()
@@ -280,7 +285,7 @@ class LagrangianSystem:
     def _build_christoffel(self):
         n, q, M = self.n, self.coordinates, self.mass_matrix
         dM = [M.diff(qi) for qi in q]  # dM[i][k, j] = ∂M_kj/∂q_i
-        tidy = _collect_trig if self._structured else (lambda e: _tidy(e, self.n))
+        tidy = self._tidy_entry
         return [[[tidy((dM[i][k, j] + dM[j][k, i] - dM[k][i, j]) / 2) for j in range(n)]
                  for i in range(n)] for k in range(n)]
 
@@ -289,7 +294,7 @@ class LagrangianSystem:
         """C(q, q̇) with C_kj = Σ_i Γ_kij q̇_i, so that Ṁ - 2C is skew-symmetric."""
         def build():
             n, v, gam = self.n, self.velocities, self.christoffel_symbols
-            tidy = _collect_trig if self._structured else (lambda e: _tidy(e, self.n))
+            tidy = self._tidy_entry
             return sp.Matrix(n, n, lambda k, j: tidy(sum(gam[k][i][j] * v[i]
                                                          for i in range(n))))
         return self._cached("C", build)

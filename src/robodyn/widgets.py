@@ -131,7 +131,7 @@ class Explorer:
 
     def update(self):
         """Re-simulate and redraw into the widget's output area."""
-        fig = self.figure()
+        fig = self._figure = self.figure()
         with self.output:
             self.output.clear_output(wait=True)
             from IPython.display import display
@@ -140,7 +140,8 @@ class Explorer:
     def _repr_mimebundle_(self, include=None, exclude=None):
         bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
         buffer = io.BytesIO()
-        self.figure().savefig(buffer, format="png", dpi=80)
+        # the figure of the latest update: the sliders' state, not simulated again
+        self._figure.savefig(buffer, format="png", dpi=80)
         bundle["image/png"] = base64.b64encode(buffer.getvalue()).decode("ascii")
         bundle["text/plain"] = f"<Explorer of {self.system.name}: sliders " \
                                f"{', '.join(self.sliders)}>"
