@@ -1,0 +1,157 @@
+"""Animations that play in a live notebook and in the static HTML course pages.
+
+An animation is a polyline (pivot -> joints -> tip) moving in the plane. It is
+shown with matplotlib's ``to_jshtml``: the frames are embedded as PNG images with
+a small JavaScript player, so the built HTML needs no server and no CDN.
+
+Example:
+    >>> import robodyn as rd
+    >>> tr = rd.simulate(rd.models.pendulum(), [1.0], [0.0], (0, 1),
+    ...                  params={'m': 1, 'l': 1, 'g': 9.81})
+    >>> anim = rd.animation.animate_trajectory(tr, fps=10)
+    >>> anim.frames
+    11
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation
+
+from ._validate import check_real
+
+__all__ = ["Animation", "animate_frames", "animate_trajectory", "chain_points"]
+
+
+class Animation:
+    """A finished animation: shows itself as a JavaScript player in the notebook.
+
+    Attributes: `figure`, `frames` (how many), `animation` (the matplotlib FuncAnimation).
+    ``to_html()`` gives the player as an HTML string.
+    """
+
+    def __init__(self, figure, animation, frames, fps):
+        self.figure, self.animation, self.frames, self.fps = figure, animation, frames, fps
+        self._html = None
+
+    def to_html(self):
+        """The HTML of the player (frames as embedded PNGs), made once and kept."""
+        if self._html is None:
+            self._html = self.animation.to_jshtml(fps=self.fps, default_mode="loop")
+            plt.close(self.figure)  # the player holds the frames; no stray static figure
+        return self._html
+
+    def _repr_html_(self):
+        return self.to_html()
+
+
+def chain_points(q, lengths):
+    """Joint positions of a planar chain with relative angles, the first from +x.
+
+    Returns an array of shape (samples, n + 1, 2): the base at the origin, then
+    the end of each link.
+
+    Example:
+        >>> chain_points([[0.0, np.pi / 2]], [1.0, 0.5]).round(3).tolist()
+        [[[0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]]
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    lengths = np.asarray(lengths, dtype=float)
+    if lengths.ndim != 1 or q.shape[1] != lengths.size:
+        raise ValueError(f"q has {q.shape[1]} angles per sample but lengths has "
+                         f"{lengths.size} entries; give one length per link")
+    absolute = np.cumsum(q, axis=1)
+    steps = lengths * np.stack([np.cos(absolute), np.sin(absolute)], axis=-1).transpose(2, 0, 1)
+    joints = np.cumsum(steps.transpose(1, 2, 0), axis=1)
+    base = np.zeros((q.shape[0], 1, 2))
+    return np.concatenate([base, joints], axis=1)
+
+
+def animate_frames(t, points, *, fps=20, title=None, xlim=None, ylim=None, trace=True):
+    """Animate a polyline: `points` has shape (samples, n_points, 2), joined in order.
+
+    The samples are thinned to `fps` frames per second of `t`. With `trace`, the
+    path of the last point is drawn as it goes.
+
+    Example:
+        >>> import numpy as np
+        >>> t = np.linspace(0, 1, 101)
+        >>> pts = np.stack([np.zeros((101, 2)), np.c_[np.cos(t), np.sin(t)]], axis=1)
+        >>> animate_frames(t, pts, fps=5).frames
+        6
+    """
+    t = np.asarray(t, dtype=float)
+    points = np.asarray(points, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+    if points.ndim != 3 or points.shape[0] != t.size or points.shape[2] != 2:
+        raise ValueError(f"points must have shape (samples={t.size}, n_points, 2), "
+                         f"got {points.shape}")
+    fps = check_real(fps, "fps")
+    if not 1 <= fps <= 60:
+        raise ValueError(f"fps must be between 1 and 60, got {fps}")
+    # one frame every 1/fps seconds of motion, taken from the nearest sample
+    frame_times = np.arange(t[0], t[-1] + 1e-9, 1.0 / fps)
+    index = np.clip(np.searchsorted(t, frame_times), 0, t.size - 1)
+
+    fig, ax = plt.subplots(figsize=(3.6, 3.6), dpi=72)
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.92)  # fixed: no layout per frame
+    span = np.abs(points).max() * 1.1 or 1.0
+    ax.set_xlim(xlim or (-span, span))
+    ax.set_ylim(ylim or (-span, span))
+    ax.set_aspect("equal")
+    # no tick labels: text layout is most of the cost of drawing a frame
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.plot([0], [0], "ks", ms=7)  # the fixed base
+    if title:
+        ax.set_title(title, fontsize=10)
+    (links,) = ax.plot([], [], "o-", lw=3, color="tab:blue", mfc="white", ms=6)
+    (path,) = ax.plot([], [], "-", lw=1, color="tab:orange", alpha=0.7)
+    clock = ax.text(0.03, 0.95, "", transform=ax.transAxes, va="top", fontsize=9)
+
+    def draw(k):
+        i = index[k]
+        links.set_data(points[i, :, 0], points[i, :, 1])
+        if trace:
+            path.set_data(points[index[:k + 1], -1, 0], points[index[:k + 1], -1, 1])
+        clock.set_text(f"t = {t[i]:.2f} s")
+        return links, path, clock
+
+    anim = FuncAnimation(fig, draw, frames=len(index), interval=1000 / fps, blit=True)
+    return Animation(fig, anim, len(index), fps)
+
+
+def animate_trajectory(traj, *, fps=20, title=None, trace=True):
+    """Animate a simulated pendulum or planar arm (from `rd.simulate`).
+
+    The drawing is found from the model's parameters: a pendulum (coordinate
+    theta, length l, or r for the rigid body) hangs from the origin; a planar arm
+    (theta1..thetan, l1..ln) starts at the origin with its first angle from +x.
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.planar_arm(2)
+        >>> p = {'m1': 1, 'm2': 1, 'l1': 1, 'l2': 1, 'r1': .5, 'r2': .5,
+        ...      'I1': .1, 'I2': .1, 'g': 9.81}
+        >>> tr = rd.simulate(arm, [0.0, 0.0], [0.0, 0.0], (0, 0.5), params=p)
+        >>> rd.animation.animate_trajectory(tr, fps=10).frames
+        6
+    """
+    if not all(hasattr(traj, a) for a in ("t", "q", "coordinates", "model")):
+        raise TypeError(f"traj must be a Trajectory from rd.simulate, got {type(traj).__name__}")
+    names, params = list(traj.coordinates), traj.model.params
+    n = len(names)
+    if names == ["theta"]:
+        length = params.get("l", params.get("r"))
+        # the pendulum's angle is from the downward vertical: a chain rotated by -pi/2
+        points = chain_points(traj.q - np.pi / 2, [length])
+    elif names == [f"theta{i}" for i in range(1, n + 1)] and \
+            all(f"l{i}" in params for i in range(1, n + 1)):
+        points = chain_points(traj.q, [params[f"l{i}"] for i in range(1, n + 1)])
+    else:
+        raise ValueError(f"animate_trajectory draws a pendulum or a planar arm; "
+                         f"{traj.model.system.name} has coordinates {names}. "
+                         f"Use animate_frames(t, points) with your own points.")
+    return animate_frames(traj.t, points, fps=fps, title=title, trace=trace)
