@@ -1,6 +1,9 @@
 """Derivation time and size of the n-link planar arm's M, C, G: robodyn beside sympy.
 
-Usage: python benchmarks/derivation.py [max_n]   (default 6)
+Usage: python benchmarks/derivation.py [max_n [trigsimp_upto]]   (defaults 6 and 3)
+
+The last column is the size sympy's trigsimp brings Kane's M down to (it takes
+seconds at n = 3, a minute or more at n = 4, and does not finish at n = 5).
 
 For each n, the same arm (masses, lengths, centre-of-mass offsets, inertias,
 gravity along -y) is derived by models.planar_arm, by sympy's LagrangesMethod
@@ -11,39 +14,16 @@ this machine is shared.
 
 import sys
 import time
+from pathlib import Path
 
 import sympy as sp
 import sympy.physics.mechanics as me
 
 import robodyn as rd
 
-
-def sympy_arm(n):
-    """The planar arm as sympy.physics.mechanics bodies: returns (q, u, bodies, loads)."""
-    q = me.dynamicsymbols(f"q1:{n + 1}")
-    u = me.dynamicsymbols(f"u1:{n + 1}")
-    m = sp.symbols(f"m1:{n + 1}")
-    l = sp.symbols(f"l1:{n + 1}")
-    r = sp.symbols(f"r1:{n + 1}")
-    inertia = sp.symbols(f"I1:{n + 1}")
-    g = sp.Symbol("g")
-    frame = me.ReferenceFrame("N")
-    joint = me.Point("O")
-    joint.set_vel(frame, 0)
-    bodies, loads, previous = [], [], frame
-    for i in range(n):
-        link = previous.orientnew(f"A{i}", "Axis", (q[i], previous.z))
-        link.set_ang_vel(frame, sum(u[: i + 1]) * frame.z)
-        com = joint.locatenew(f"C{i}", r[i] * link.x)
-        com.v2pt_theory(joint, frame, link)
-        body = me.RigidBody(f"B{i}", com, link, m[i],
-                            (me.inertia(link, 0, 0, inertia[i]), com))
-        bodies.append(body)
-        loads.append((com, -m[i] * g * frame.y))
-        joint = joint.locatenew(f"P{i}", l[i] * link.x)
-        joint.v2pt_theory(com, frame, link)
-        previous = link
-    return q, u, bodies, loads, frame
+# the reference arm lives with the tests, which check robodyn against it
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from tests.mechanics_reference import sympy_arm  # noqa: E402
 
 
 def kane(n):
@@ -75,13 +55,22 @@ def robodyn_arm(n):
     return arm.mass_matrix
 
 
+def simplified_ops(M, seed=1):
+    """count_ops of M after sympy's trigsimp (seeded: its run time varies from run to run)."""
+    sp.core.random.seed(seed)
+    return sp.count_ops(sp.trigsimp(M))
+
+
 if __name__ == "__main__":
     top = int(sys.argv[1]) if len(sys.argv) > 1 else 6
+    simplify_upto = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     print(f"{'n':>2} {'robodyn s':>10} {'Kane s':>8} {'Lagrange s':>11} {'Kane/robodyn':>13}"
-          f" {'ops robodyn':>12} {'ops Kane':>9} {'ops Lagrange':>13}")
+          f" {'ops robodyn':>12} {'ops Kane':>9} {'ops Lagrange':>13} {'ops trigsimp':>13}")
     for n in range(2, top + 1):
         t_rd, M_rd = timed(robodyn_arm, n)
         t_k, M_k = timed(kane, n)
         t_l, M_l = timed(lagrange, n)
+        ops_s = simplified_ops(M_k) if n <= simplify_upto else "-"
         print(f"{n:>2} {t_rd:>10.3f} {t_k:>8.3f} {t_l:>11.3f} {t_k / t_rd:>13.2f}"
-              f" {sp.count_ops(M_rd):>12} {sp.count_ops(M_k):>9} {sp.count_ops(M_l):>13}")
+              f" {sp.count_ops(M_rd):>12} {sp.count_ops(M_k):>9} {sp.count_ops(M_l):>13}"
+              f" {ops_s:>13}", flush=True)

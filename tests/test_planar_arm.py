@@ -81,3 +81,66 @@ def test_energy_conserved_in_a_free_swing():
 def test_n_must_be_a_positive_integer(bad):
     with pytest.raises(ValueError, match="n must be a positive integer"):
         rd.models.planar_arm(bad)
+
+
+def _at_random_state(exprs, subs_of, rng, n):
+    """Evaluate sympy matrices at one random state; subs_of(q, qd, params) gives the mapping."""
+    q, qd = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n)
+    params = {name: float(rng.uniform(0.3, 1.5)) for name in
+              [f"{s}{i}" for i in range(1, n + 1) for s in "mlrI"]} | {"g": 9.81}
+    return [np.array(e.xreplace(subs_of(q, qd, params)).evalf(), dtype=float) for e in exprs]
+
+
+def test_agrees_with_sympy_kanes_method_for_three_links():
+    import sympy.physics.mechanics as me
+
+    from .mechanics_reference import sympy_arm
+    n = 3
+    q, u, bodies, loads, frame = sympy_arm(n)
+    kane = me.KanesMethod(frame, q_ind=q, u_ind=u,
+                          kd_eqs=[qi.diff() - ui for qi, ui in zip(q, u)])
+    kane.kanes_equations(bodies, loads)
+    arm = rd.models.planar_arm(n)
+    qd = sp.Matrix(arm.velocities)
+    ours = [arm.mass_matrix, arm.coriolis_matrix * qd + arm.gravity_vector]
+    theirs = [kane.mass_matrix, -kane.forcing]  # Kane: M u̇ = forcing = -(C u + G)
+
+    def ours_at(qv, qdv, p):
+        return {**dict(zip(arm.velocities, qdv)), **dict(zip(arm.coordinates, qv)),
+                **{arm.parameters[k]: v for k, v in p.items()}}
+
+    def theirs_at(qv, qdv, p):
+        symbols = {s.name: s for s in set().union(*(e.free_symbols for e in theirs))}
+        return {**dict(zip(u, qdv)), **dict(zip(q, qv)),
+                **{symbols[k]: v for k, v in p.items() if k in symbols}}
+
+    for seed in range(3):
+        a = _at_random_state(ours, ours_at, np.random.default_rng(seed), n)
+        b = _at_random_state(theirs, theirs_at, np.random.default_rng(seed), n)
+        for x, y in zip(a, b):
+            np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_closed_form_coriolis_equals_christoffel_of_mass_matrix(n):
+    arm = rd.models.planar_arm(n)
+    # the same M, but C left to the general Christoffel-symbol path of LagrangianSystem
+    general = rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential,
+                                  parameters=arm.parameters, mass_matrix=arm.mass_matrix)
+    rng = np.random.default_rng(n)
+    point = {s: float(rng.uniform(0.3, 1.5)) for s in arm.parameters.values()}
+    rates = {v: float(rng.uniform(-2, 2)) for v in arm.velocities}
+    angles = {q: float(rng.uniform(-2, 2)) for q in arm.coordinates}
+    diff = (arm.coriolis_matrix - general.coriolis_matrix).xreplace(rates).xreplace(angles)
+    assert max(abs(float(x)) for x in diff.xreplace(point)) < 1e-12
+    assert any(abs(float(x)) > 1e-3 for x in
+               arm.coriolis_matrix.xreplace(rates).xreplace(angles).xreplace(point))
+
+
+def test_compact_for_six_links():
+    # closed forms without simplification: sizes stay in the hundreds/thousands, not 10^4+
+    arm = rd.models.planar_arm(6)
+    assert sp.count_ops(arm.mass_matrix) < 3500
+    assert sp.count_ops(arm.coriolis_matrix) < 5000
+    th = arm.coordinates
+    assert arm.mass_matrix[0, 0].has(sp.cos(th[1] + th[2] + th[3] + th[4] + th[5]))

@@ -73,11 +73,12 @@ class LagrangianSystem:
             name -> Symbol; by default every free symbol except t, sorted by
             name.
         name: a short human-readable name used in messages.
-        mass_matrix, gravity_vector: optional closed forms of M(q) and G(q)
-            that the caller has derived (models.planar_arm does, to keep sums of
-            angles together); they are used instead of differentiating T and V,
-            and the equations of motion are then assembled as M q̈ + C q̇ + G - Q.
-            They must agree with T and V: the tests of every model check this.
+        mass_matrix, gravity_vector, coriolis_matrix: optional closed forms of
+            M(q), G(q) and C(q, q̇) that the caller has derived (models.planar_arm
+            does, to keep sums of angles together); they are used instead of
+            differentiating T and V, and with M given the equations of motion are
+            assembled as M q̈ + C q̇ + G - Q. They must agree with T and V (C with
+            the Christoffel symbols of M): the tests of every model check this.
 
     Example:
         >>> import sympy as sp, robodyn as rd
@@ -88,7 +89,8 @@ class LagrangianSystem:
     """
 
     def __init__(self, coordinates, kinetic, potential, forces=None, constraints=None,
-                 parameters=None, name=None, mass_matrix=None, gravity_vector=None):
+                 parameters=None, name=None, mass_matrix=None, gravity_vector=None,
+                 coriolis_matrix=None):
         self.name = str(name) if name is not None else "the system"
         self.coordinates = self._check_coordinates(coordinates)
         n = len(self.coordinates)
@@ -124,12 +126,14 @@ class LagrangianSystem:
         self.parameters = self._collect_parameters(parameters)
         self._cache = {}
         self._structured = mass_matrix is not None
-        for key, given, shape in (("M", mass_matrix, (n, n)), ("G", gravity_vector, (n, 1))):
+        closed_forms = (("M", "mass_matrix", mass_matrix, (n, n)),
+                        ("C", "coriolis_matrix", coriolis_matrix, (n, n)),
+                        ("G", "gravity_vector", gravity_vector, (n, 1)))
+        for key, arg, given, shape in closed_forms:
             if given is not None:
                 given = sp.Matrix(given)
                 if given.shape != shape:
-                    raise ValueError(f"{'mass_matrix' if key == 'M' else 'gravity_vector'} "
-                                     f"must have shape {shape}, got {given.shape}")
+                    raise ValueError(f"{arg} must have shape {shape}, got {given.shape}")
                 self._cache[key] = given
 
     # -- input checks -------------------------------------------------------

@@ -11,6 +11,8 @@ Example:
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
@@ -100,7 +102,12 @@ def pendulum(rigid_body=False, damping=False):
 
 def _compact(coefficient):
     """The smaller of the expanded and the factored form of a polynomial coefficient."""
-    expanded = sp.expand(coefficient)
+    return _compact_expanded(sp.expand(coefficient))
+
+
+@lru_cache(maxsize=4096)
+def _compact_expanded(expanded):
+    # the arm's coefficients repeat across entries of M and C: factor each one once
     factored = sp.factor_terms(sp.collect(expanded, sp.ordered(expanded.free_symbols)))
     return min((expanded, factored), key=sp.count_ops)
 
@@ -112,16 +119,19 @@ def planar_arm(n=2):
     along the link, and inertia I_i about its centre of mass; gravity g acts
     along -y. The joint angles θ_i are relative, θ₁ measured from the +x axis.
 
-    M(q) and G(q) are built in closed form from the centre-of-mass Jacobians,
-    with sums of angles kept together (cos(θ₂ + θ₃), never expanded), and C from
-    their Christoffel symbols: compact without any general simplification, so
-    even n = 6 takes well under a second.
+    M(q), C(q, q̇) and G(q) are built in closed form, with sums of angles kept
+    together (cos(θ₂ + θ₃), never expanded): M from the centre-of-mass Jacobians,
+    C from the Christoffel symbols of that M differentiated term by term, G from
+    the heights of the centres of mass. No general simplification is needed, so
+    even n = 6 takes a fraction of a second.
 
     Example:
         >>> import robodyn as rd
         >>> arm = rd.models.planar_arm(2)
         >>> arm.mass_matrix[1, 1]
         I2 + m2*r2**2
+        >>> arm.coriolis_matrix[0, 1]
+        -l1*m2*r2*(Derivative(theta1(t), t) + Derivative(theta2(t), t))*sin(theta2(t))
     """
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
@@ -131,32 +141,14 @@ def planar_arm(n=2):
     r = sp.symbols(f"r1:{n + 1}", positive=True)
     inertia = sp.symbols(f"I1:{n + 1}", positive=True)
     g = sp.Symbol("g", positive=True)
-
-    def arm(i, j):  # segment j of the path from the base to link i's centre of mass
-        return l[j] if j < i else r[i]
-
-    def cos_between(j, k):  # cos(φ_j - φ_k), φ_j = θ_1 + ... + θ_j (absolute angles)
-        lo, hi = min(j, k), max(j, k)
-        return sp.cos(sum(th[lo + 1:hi + 1])) if hi > lo else sp.S.One
-
-    # M_ab = Σ_i m_i (∂p_ci/∂θ_a)·(∂p_ci/∂θ_b) + I_i [a, b ≤ i], grouped by the cosines
-    M = sp.zeros(n, n)
-    for a in range(n):
-        for b in range(a, n):
-            terms = {}
-            for i in range(b, n):
-                terms[sp.S.One] = terms.get(sp.S.One, 0) + inertia[i]
-                for j in range(a, i + 1):
-                    for k in range(b, i + 1):
-                        key = cos_between(j, k)
-                        terms[key] = terms.get(key, 0) + m[i] * arm(i, j) * arm(i, k)
-            M[a, b] = M[b, a] = sum(_compact(c) * key for key, c in terms.items())
+    M, h, multiplicity = _arm_mass_matrix(th, m, l, r, inertia)
+    C = _arm_coriolis_matrix(th, h, multiplicity)
     # V = Σ_i m_i g y_ci, so G_a = ∂V/∂θ_a = Σ_j cos φ_j g Σ_{i ≥ j} m_i arm(i, j), j ≥ a
     phi = [sum(th[:j + 1]) for j in range(n)]
     G = sp.zeros(n, 1)
     for a in range(n):
-        G[a] = sum(_compact(g * sum(m[i] * arm(i, j) for i in range(j, n))) * sp.cos(phi[j])
-                   for j in range(a, n))
+        G[a] = sum(_compact(g * sum(m[i] * _arm(l, r, i, j) for i in range(j, n)))
+                   * sp.cos(phi[j]) for j in range(a, n))
     V = sum(m[i] * g * (sum(l[j] * sp.sin(phi[j]) for j in range(i)) + r[i] * sp.sin(phi[i]))
             for i in range(n))
     qd = sp.Matrix([q.diff(t) for q in th])
@@ -164,4 +156,86 @@ def planar_arm(n=2):
     params = [s for i in range(n) for s in (m[i], l[i], r[i], inertia[i])] + [g]
     name = "the planar 1-link arm" if n == 1 else f"the planar {n}-link arm"
     return LagrangianSystem(th, T, V, parameters=params, name=name,
-                            mass_matrix=M, gravity_vector=G)
+                            mass_matrix=M, coriolis_matrix=C, gravity_vector=G)
+
+
+def _arm(l, r, i, j):
+    """Segment j of the path from the base to link i's centre of mass: l_j, or r_i for j = i."""
+    return l[j] if j < i else r[i]
+
+
+def _angle(th, key):
+    """The angle between links lo and hi of a planar chain, θ_{lo+1} + ... + θ_hi."""
+    lo, hi = key
+    return sum(th[lo + 1:hi + 1])
+
+
+def _arm_mass_matrix(th, m, l, r, inertia):
+    """M of the planar arm, and the structure of its cosine terms.
+
+    With φ_j the absolute angle of link j, S_k = m_{k+1} + ... + m_n and
+    h_jk = l_j (m_k r_k + l_k S_k) (j < k), every entry is (a ≤ b)
+
+        M_ab = Σ_{i ≥ b} (I_i + m_i r_i² + l_i² S_i) + Σ_{j < k, k ≥ b} μ_jk h_jk cos(φ_k - φ_j)
+
+    where μ_jk = [j ≥ a] + [j ≥ b] counts the ways the pair (j, k) enters from the
+    centre-of-mass Jacobians. Returns M, {(j, k): h_jk} and {(a, b): {(j, k): μ_jk}}.
+    Small entries are written per link mass instead, m_i (...), when that is shorter.
+    """
+    n = len(th)
+    tail = [sp.Add(*m[k + 1:]) for k in range(n)]  # S_k
+    h = {(j, k): l[j] * (m[k] * r[k] + l[k] * tail[k]) for k in range(n) for j in range(k)}
+    M, multiplicity = sp.zeros(n, n), {}
+    for a in range(n):
+        for b in range(a, n):
+            mu = {(j, k): int(j >= a) + int(j >= b) for k in range(b, n) for j in range(k)}
+            mu = {key: v for key, v in mu.items() if v}
+            multiplicity[a, b] = multiplicity[b, a] = mu
+            by_cos = sp.Add(*(inertia[i] + m[i] * r[i] ** 2 + l[i] ** 2 * tail[i]
+                              for i in range(b, n)),
+                            *(v * h[key] * sp.cos(_angle(th, key)) for key, v in mu.items()))
+            by_mass = sp.Add(*(inertia[i] + m[i] * _link_share(th, l, r, a, b, i)
+                               for i in range(b, n)))
+            M[a, b] = M[b, a] = min((by_cos, by_mass), key=sp.count_ops)
+    return M, h, multiplicity
+
+
+def _link_share(th, l, r, a, b, i):
+    """Σ_{j ≥ a, k ≥ b} arm(i, j) arm(i, k) cos(φ_j - φ_k): link i's part of M_ab over m_i."""
+    if i == b:  # only k = i: the common factor r_i comes out
+        return r[i] * (r[i] + sp.Add(*(l[j] * sp.cos(_angle(th, (j, i))) for j in range(a, i))))
+    square = sp.Add(*(_arm(l, r, i, j) ** 2 for j in range(b, i + 1)))
+    cross = sp.Add(*((int(j >= a) + int(j >= b)) * _arm(l, r, i, j) * _arm(l, r, i, k)
+                     * sp.cos(_angle(th, (j, k))) for k in range(b, i + 1) for j in range(k)))
+    return square + cross
+
+
+def _arm_coriolis_matrix(th, h, multiplicity):
+    """C of the planar arm from the cosine terms of M, differentiated term by term.
+
+    C_kj = Σ_i Γ_ijk q̇_i with Γ_ijk = ½ (∂M_kj/∂θ_i + ∂M_ki/∂θ_j - ∂M_ij/∂θ_k), and
+    ∂/∂θ_p cos(φ_hi - φ_lo) = -sin(φ_hi - φ_lo) when lo < p ≤ hi, else 0. Each sine's
+    term is then -h sin(...) times a sum of rates: -h sin θ₂ (θ̇₁ + θ̇₂) for the 2R arm.
+    """
+    n = len(th)
+    qd = [q.diff(t) for q in th]
+
+    def slope(x, y, p):  # {key: μ} of the cosines of M_xy that depend on θ_p
+        return {key: v for key, v in multiplicity[x, y].items() if key[0] < p <= key[1]}
+
+    C = sp.zeros(n, n)
+    for k in range(n):
+        for j in range(n):
+            weights = {}  # key -> {i: the rational weight of q̇_i}
+            for i in range(n):
+                for part, sign in ((slope(k, j, i), 1), (slope(k, i, j), 1), (slope(i, j, k), -1)):
+                    for key, v in part.items():
+                        w = weights.setdefault(key, {})
+                        w[i] = w.get(i, 0) + sp.Rational(sign * v, 2)
+            terms = []
+            for key, w in weights.items():
+                rates = sp.Add(*(wi * qd[i] for i, wi in w.items()))
+                if rates != 0:
+                    terms.append(-h[key] * sp.sin(_angle(th, key)) * sp.factor_terms(rates))
+            C[k, j] = sp.Add(*terms)
+    return C
