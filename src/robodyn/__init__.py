@@ -10,13 +10,14 @@ Example:
     >>> traj = rd.simulate(pend, [0.2], [0.0], (0, 1), params={'m': 1, 'l': 1, 'g': 9.81})
 """
 
-from . import checking, models
+from . import checking, models, trajectory
 from .lagrange import Derivation, LagrangianSystem, dynamicsymbols, t
 from .numeric import NumericModel
-from .simulate import Trajectory, simulate
+from .simulate import TorqueBreakdown, Trajectory, simulate, torque_breakdown
 
 __all__ = ["LagrangianSystem", "Derivation", "NumericModel", "Trajectory", "simulate",
-           "models", "checking", "dynamicsymbols", "t", "plotting", "widgets"]
+           "models", "checking", "dynamicsymbols", "t", "plotting", "widgets", "animation",
+           "trajectory", "torque_breakdown", "TorqueBreakdown"]
 
 __version__ = "0.1.0"
 

@@ -6,7 +6,7 @@ a rigid body's inertia or an applied force.
 Example:
     >>> import robodyn as rd
     >>> rd.models.pendulum().equations_of_motion
-    Matrix([[g*l*m*sin(theta(t)) + l**2*m*Derivative(theta(t), (t, 2))]])
+    Matrix([[l*m*(g*sin(theta(t)) + l*Derivative(theta(t), (t, 2)))]])
 """
 
 from __future__ import annotations

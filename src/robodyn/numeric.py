@@ -33,7 +33,7 @@ def bind_parameters(system, params):
     Example:
         >>> import robodyn as rd
         >>> bind_parameters(rd.models.spring_mass(), {'k': 4, 'm': 1})
-        {'k': 4.0, 'm': 1.0}
+        {'m': 1.0, 'k': 4.0}
     """
     wanted = system.parameters
     if params is None:

@@ -4,7 +4,7 @@ Example:
     >>> import robodyn as rd
     >>> traj = rd.simulate(rd.models.pendulum(), [0.5], [0.0], (0, 2),
     ...                    params={'m': 1.0, 'l': 1.0, 'g': 9.81})
-    >>> traj.q.shape[1], abs(traj.energy[-1] - traj.energy[0]) < 1e-9
+    >>> traj.q.shape[1], bool(abs(traj.energy[-1] - traj.energy[0]) < 1e-9)
     (1, True)
 """
 
@@ -19,7 +19,7 @@ from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
 from .numeric import NumericModel
 
-__all__ = ["Trajectory", "simulate"]
+__all__ = ["Trajectory", "simulate", "TorqueBreakdown", "torque_breakdown"]
 
 
 @dataclass
@@ -111,16 +111,7 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
         >>> round(float(tr.q[-1, 0]), 6)   # cos(1)
         0.540302
     """
-    if isinstance(system, NumericModel):
-        if params is not None:
-            raise ValueError("params must be None when system is a NumericModel "
-                             "(its parameters are already bound)")
-        model = system
-    elif isinstance(system, LagrangianSystem):
-        model = system.numeric(params)
-    else:
-        raise TypeError(f"system must be a LagrangianSystem or a NumericModel, "
-                        f"got {type(system).__name__}")
+    model = _numeric_model(system, params)
     n, name = model.n, model.system.name
     q0 = check_state(q0, "q0", n, name)
     qd0 = check_state(qd0, "qd0", n, name)
@@ -162,3 +153,147 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     qdd = model.forward_dynamics(q, qd, applied, t=time)
     return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
+
+
+@dataclass
+class TorqueBreakdown:
+    """The joint torques of a motion, split into their sources (each of shape (samples, n)).
+
+    total = inertial + centrifugal + coriolis + gravity + external, where
+
+    - inertial = M(q) q̈,
+    - centrifugal = the terms of C(q, q̇) q̇ in a single rate squared, q̇_i²,
+    - coriolis = the terms in products of two different rates, q̇_i q̇_j (i ≠ j),
+    - gravity = G(q),
+    - external = -(Q + F): what the actuators add to balance the model's own
+      generalized forces Q (damping, friction) and any `external` forces F.
+
+    `peak` and `rms` give, per part, one number per joint; `summary()` a table.
+    """
+
+    t: np.ndarray
+    inertial: np.ndarray
+    centrifugal: np.ndarray
+    coriolis: np.ndarray
+    gravity: np.ndarray
+    external: np.ndarray
+    coordinates: list
+
+    PARTS = ("inertial", "centrifugal", "coriolis", "gravity", "external")
+
+    @property
+    def total(self):
+        """The joint torques τ, the sum of the parts."""
+        return sum(getattr(self, p) for p in self.PARTS)
+
+    def _parts(self):
+        return {p: getattr(self, p) for p in self.PARTS} | {"total": self.total}
+
+    @property
+    def peak(self):
+        """{part: peak |torque| per joint}, including 'total'."""
+        return {k: np.max(np.abs(v), axis=0) for k, v in self._parts().items()}
+
+    @property
+    def rms(self):
+        """{part: root-mean-square torque per joint over the samples}, including 'total'."""
+        return {k: np.sqrt(np.mean(v ** 2, axis=0)) for k, v in self._parts().items()}
+
+    def summary(self, unit="N m"):
+        """A plain-text table: peak and RMS of every part, one row per joint."""
+        names = [*self.PARTS, "total"]
+        head = f"{'joint':<8}" + "".join(f"{n:>13}" for n in names)
+        lines = [f"peak |τ| and RMS τ [{unit}]", head]
+        for label, stat in (("peak", self.peak), ("RMS", self.rms)):
+            for j, c in enumerate(self.coordinates):
+                lines.append(f"{c + ' ' + label:<8}" +
+                             "".join(f"{stat[n][j]:>13.4f}" for n in names))
+        return "\n".join(lines)
+
+    def __repr__(self):
+        return f"<TorqueBreakdown: {len(self.t)} samples of {len(self.coordinates)} joints>"
+
+
+def torque_breakdown(system, motion, t=None, params=None, external=None):
+    """Inverse dynamics along a motion, with the torque split into its sources.
+
+    Args:
+        system: a LagrangianSystem (with `params`) or a NumericModel.
+        motion: a joint motion from rd.trajectory (called as motion(t) -> q, q̇, q̈),
+            or a Trajectory from rd.simulate (then `t` is its own).
+        t: the sample times, for a joint motion.
+        params: the parameter values, when `system` is a LagrangianSystem.
+        external: extra generalized forces acting on the system (e.g. Jᵀ F from
+            a load at the tool): an array (samples, n) or a function (t, q, q̇).
+
+    Example:
+        >>> import numpy as np, robodyn as rd
+        >>> pend = rd.models.pendulum()
+        >>> hold = rd.trajectory.cubic([np.pi / 2], [np.pi / 2], 1.0)   # held horizontal
+        >>> br = rd.torque_breakdown(pend, hold, np.linspace(0, 1, 5),
+        ...                          params={'m': 1.0, 'l': 0.5, 'g': 10.0})
+        >>> br.peak['gravity'].round(6).tolist(), br.peak['inertial'].tolist()
+        ([5.0], [0.0])
+    """
+    model = _numeric_model(system, params)
+    n, name = model.n, model.system.name
+    if isinstance(motion, Trajectory):
+        if t is not None:
+            raise ValueError("t must be None when motion is a Trajectory (it has its own times)")
+        time, q, qd, qdd = motion.t, motion.q, motion.qd, motion.qdd
+        if q.shape[1] != n:
+            raise ValueError(f"motion has {q.shape[1]} coordinates but {name} has {n}")
+    elif callable(motion):
+        if t is None:
+            raise ValueError("t (the sample times) is needed for a joint motion")
+        time = np.atleast_1d(np.asarray(t, dtype=float))
+        if time.ndim != 1:
+            raise ValueError(f"t must be a 1-D array of times, got shape {time.shape}")
+        q, qd, qdd = (np.asarray(a, dtype=float).reshape(time.size, -1) for a in motion(time))
+        if q.shape[1] != n:
+            raise ValueError(f"motion moves {q.shape[1]} joints but {name} has {n} coordinates")
+    else:
+        raise TypeError(f"motion must be a joint motion (rd.trajectory.quintic, ...) or a "
+                        f"Trajectory, got {type(motion).__name__}")
+    # C(q, q̇) q̇ is quadratic in q̇: its centrifugal part is the sum of the single-rate
+    # terms, i.e. of the same form evaluated with one rate at a time
+    centrifugal = np.zeros_like(q)
+    for i in range(n):
+        one = np.zeros_like(qd)
+        one[:, i] = qd[:, i]
+        centrifugal += np.einsum("sij,sj->si", model.coriolis_matrix(q, one), one)
+    velocity = np.einsum("sij,sj->si", model.coriolis_matrix(q, qd), qd)
+    forces = model.generalized_forces(q, qd, t=time)
+    if external is not None:
+        forces = forces + _external_forces(external, time, q, qd)
+    return TorqueBreakdown(t=time, inertial=np.einsum("sij,sj->si", model.mass_matrix(q), qdd),
+                           centrifugal=centrifugal, coriolis=velocity - centrifugal,
+                           gravity=model.gravity_vector(q), external=-forces,
+                           coordinates=[str(c.func) for c in model.system.coordinates])
+
+
+def _numeric_model(system, params):
+    if isinstance(system, NumericModel):
+        if params is not None:
+            raise ValueError("params must be None when system is a NumericModel "
+                             "(its parameters are already bound)")
+        return system
+    if isinstance(system, LagrangianSystem):
+        return system.numeric(params)
+    raise TypeError(f"system must be a LagrangianSystem or a NumericModel, "
+                    f"got {type(system).__name__}")
+
+
+def _external_forces(external, time, q, qd):
+    if callable(external):
+        try:
+            values = np.array([external(ti, qi, vi) for ti, qi, vi in zip(time, q, qd)],
+                              dtype=float)
+        except Exception as exc:  # the user's function: report it plainly
+            raise ValueError(f"external(t, q, qd) raised {type(exc).__name__}: {exc}") from exc
+    else:
+        values = np.asarray(external, dtype=float)
+    if values.shape != q.shape:
+        raise ValueError(f"external must give {q.shape[1]} forces per sample, shape "
+                         f"{q.shape}, got shape {values.shape}")
+    return values

@@ -8,8 +8,8 @@ Example:
     >>> import robodyn as rd
     >>> ex = rd.widgets.explore(rd.models.pendulum(), {'m': 1.0, 'l': 1.0, 'g': 9.81},
     ...                         q0=[1.0], t_end=5.0)
-    >>> sorted(ex.sliders)[:2]
-    ['l', 'm']
+    >>> sorted(ex.sliders)
+    ['g', 'l', 'm', 'q0[0]']
 """
 
 from __future__ import annotations
@@ -132,6 +132,9 @@ class Explorer:
     def update(self):
         """Re-simulate and redraw into the widget's output area."""
         fig = self._figure = self.figure()
+        from IPython import get_ipython
+        if get_ipython() is None:  # plain Python: no notebook to show it in
+            return
         with self.output:
             self.output.clear_output(wait=True)
             from IPython.display import display

@@ -1,0 +1,17 @@
+"""Every docstring example of the library runs and shows what it says."""
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["lagrange", "models", "numeric", "newton_euler", "simulate", "trajectory",
+           "plotting", "animation", "widgets", "checking.registry"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module(f"robodyn.{name}")
+    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0, f"robodyn.{name} has no examples"
+    assert result.failed == 0
