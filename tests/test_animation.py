@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import robodyn as rd
-from robodyn.animation import animate_frames, animate_trajectory, chain_points
+from robodyn.animation import animate_frames, animate_trajectory
+from robodyn.plotting import chain_points
 
 P2 = {"m1": 1.0, "m2": 0.7, "l1": 1.0, "l2": 0.6, "r1": 0.4, "r2": 0.25,
       "I1": 0.09, "I2": 0.03, "g": 9.81}
@@ -71,7 +72,7 @@ def test_chain_points_wrong_lengths():
 def test_animate_trajectory_rejects_other_models():
     traj = rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 0.2),
                        params={"m": 1.0, "k": 1.0})
-    with pytest.raises(ValueError, match="draws a pendulum or a planar arm"):
+    with pytest.raises(ValueError, match="only a pendulum or a planar arm can be drawn"):
         animate_trajectory(traj)
     with pytest.raises(TypeError, match="traj must be a Trajectory"):
         animate_trajectory("traj")

@@ -20,6 +20,7 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 
 from ._validate import check_real
+from .plotting import arm_points, chain_points
 
 __all__ = ["Animation", "animate_frames", "animate_trajectory", "chain_points"]
 
@@ -44,28 +45,6 @@ class Animation:
 
     def _repr_html_(self):
         return self.to_html()
-
-
-def chain_points(q, lengths):
-    """Joint positions of a planar chain with relative angles, the first from +x.
-
-    Returns an array of shape (samples, n + 1, 2): the base at the origin, then
-    the end of each link.
-
-    Example:
-        >>> chain_points([[0.0, np.pi / 2]], [1.0, 0.5]).round(3).tolist()
-        [[[0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]]
-    """
-    q = np.atleast_2d(np.asarray(q, dtype=float))
-    lengths = np.asarray(lengths, dtype=float)
-    if lengths.ndim != 1 or q.shape[1] != lengths.size:
-        raise ValueError(f"q has {q.shape[1]} angles per sample but lengths has "
-                         f"{lengths.size} entries; give one length per link")
-    absolute = np.cumsum(q, axis=1)
-    steps = lengths * np.stack([np.cos(absolute), np.sin(absolute)], axis=-1).transpose(2, 0, 1)
-    joints = np.cumsum(steps.transpose(1, 2, 0), axis=1)
-    base = np.zeros((q.shape[0], 1, 2))
-    return np.concatenate([base, joints], axis=1)
 
 
 def animate_frames(t, points, *, fps=20, title=None, xlim=None, ylim=None, trace=True):
@@ -139,19 +118,5 @@ def animate_trajectory(traj, *, fps=20, title=None, trace=True):
         >>> rd.animation.animate_trajectory(tr, fps=10).frames
         6
     """
-    if not all(hasattr(traj, a) for a in ("t", "q", "coordinates", "model")):
-        raise TypeError(f"traj must be a Trajectory from rd.simulate, got {type(traj).__name__}")
-    names, params = list(traj.coordinates), traj.model.params
-    n = len(names)
-    if names == ["theta"]:
-        length = params.get("l", params.get("r"))
-        # the pendulum's angle is from the downward vertical: a chain rotated by -pi/2
-        points = chain_points(traj.q - np.pi / 2, [length])
-    elif names == [f"theta{i}" for i in range(1, n + 1)] and \
-            all(f"l{i}" in params for i in range(1, n + 1)):
-        points = chain_points(traj.q, [params[f"l{i}"] for i in range(1, n + 1)])
-    else:
-        raise ValueError(f"animate_trajectory draws a pendulum or a planar arm; "
-                         f"{traj.model.system.name} has coordinates {names}. "
-                         f"Use animate_frames(t, points) with your own points.")
+    points = arm_points(traj)
     return animate_frames(traj.t, points, fps=fps, title=title, trace=trace)

@@ -1,4 +1,4 @@
-"""Matplotlib figures of a simulated motion: time series, energy, phase portrait.
+"""Matplotlib figures of a motion: time series, energy, phase portrait, torques, the arm.
 
 Each function draws on the Axes it is given (or on a new figure) and returns
 the Axes, so figures can be combined.
@@ -17,7 +17,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import sympy as sp
 
-__all__ = ["plot_time_series", "plot_energy", "plot_phase", "coordinate_label"]
+__all__ = ["plot_time_series", "plot_energy", "plot_phase", "plot_torque_breakdown",
+           "plot_arm", "coordinate_label", "chain_points", "arm_points"]
 
 
 def coordinate_label(name, order=0):
@@ -122,5 +123,134 @@ def plot_phase(traj, coordinate=0, ax=None):
     ax.set_xlabel(coordinate_label(names[k]))
     ax.set_ylabel(coordinate_label(names[k], 1))
     ax.legend(loc="upper right")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+_PART_STYLE = {"inertial": ("C0", "inertial $M\\ddot q$"),
+               "centrifugal": ("C1", "centrifugal ($\\dot q_i^2$)"),
+               "coriolis": ("C2", "Coriolis ($\\dot q_i \\dot q_j$)"),
+               "gravity": ("C4", "gravity $G$"), "external": ("C5", "external")}
+
+
+def plot_torque_breakdown(breakdown, axes=None):
+    """One panel per joint: the torque's parts and their sum against time.
+
+    Parts that are zero throughout (e.g. no external force) are left out.
+
+    Example:
+        >>> import numpy as np, robodyn as rd
+        >>> arm = rd.models.planar_arm(2)
+        >>> p = {'m1': 1, 'm2': 1, 'l1': 1, 'l2': 1, 'r1': .5, 'r2': .5,
+        ...      'I1': .1, 'I2': .1, 'g': 9.81}
+        >>> br = rd.torque_breakdown(arm, rd.trajectory.quintic([0, 0], [1, 1], 1),
+        ...                          np.linspace(0, 1, 50), params=p)
+        >>> len(rd.plotting.plot_torque_breakdown(br))
+        2
+    """
+    if not all(hasattr(breakdown, a) for a in ("t", "total", "inertial", "coordinates")):
+        raise TypeError(f"breakdown must come from rd.torque_breakdown, "
+                        f"got {type(breakdown).__name__}")
+    n = len(breakdown.coordinates)
+    if axes is None:
+        _, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.4), layout="constrained",
+                               squeeze=False, sharex=True)
+        axes = list(axes[0])
+    elif len(axes) != n:
+        raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
+    t = breakdown.t
+    for j, ax in enumerate(axes):
+        for part, (color, label) in _PART_STYLE.items():
+            values = getattr(breakdown, part)[:, j]
+            if np.any(values != 0):
+                ax.plot(t, values, color=color, label=label)
+        ax.plot(t, breakdown.total[:, j], "k--", lw=1.5, label="total $\\tau$")
+        ax.set_title(f"joint {j + 1} ({coordinate_label(breakdown.coordinates[j])})")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("torque [N m]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="best")
+    return axes
+
+
+def chain_points(q, lengths):
+    """Joint positions of a planar chain with relative angles, the first from +x.
+
+    Returns an array of shape (samples, n + 1, 2): the base at the origin, then
+    the end of each link.
+
+    Example:
+        >>> chain_points([[0.0, np.pi / 2]], [1.0, 0.5]).round(3).tolist()
+        [[[0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]]
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    lengths = np.asarray(lengths, dtype=float)
+    if lengths.ndim != 1 or q.shape[1] != lengths.size:
+        raise ValueError(f"q has {q.shape[1]} angles per sample but lengths has "
+                         f"{lengths.size} entries; give one length per link")
+    absolute = np.cumsum(q, axis=1)
+    steps = lengths * np.stack([np.cos(absolute), np.sin(absolute)], axis=-1).transpose(2, 0, 1)
+    joints = np.cumsum(steps.transpose(1, 2, 0), axis=1)
+    base = np.zeros((q.shape[0], 1, 2))
+    return np.concatenate([base, joints], axis=1)
+
+
+def arm_points(traj):
+    """The drawing of a simulated pendulum or planar arm: (samples, n + 1, 2) positions.
+
+    A pendulum (coordinate theta, length l, or r for the rigid body) hangs from
+    the origin; a planar arm (theta1..thetan, lengths l1..ln) starts there with
+    its first angle from +x.
+
+    Example:
+        >>> import robodyn as rd
+        >>> tr = rd.simulate(rd.models.pendulum(), [0.0], [0.0], (0, 1),
+        ...                  params={'m': 1, 'l': 2, 'g': 9.81})
+        >>> arm_points(tr)[0].round(6).tolist()
+        [[0.0, 0.0], [0.0, -2.0]]
+    """
+    if not all(hasattr(traj, a) for a in ("t", "q", "coordinates", "model")):
+        raise TypeError(f"traj must be a Trajectory from rd.simulate, got {type(traj).__name__}")
+    names, params = list(traj.coordinates), traj.model.params
+    n = len(names)
+    if names == ["theta"]:
+        length = params.get("l", params.get("r"))
+        # the pendulum's angle is from the downward vertical: a chain turned by -pi/2
+        return chain_points(traj.q - np.pi / 2, [length])
+    if names == [f"theta{i}" for i in range(1, n + 1)] and \
+            all(f"l{i}" in params for i in range(1, n + 1)):
+        return chain_points(traj.q, [params[f"l{i}"] for i in range(1, n + 1)])
+    raise ValueError(f"only a pendulum or a planar arm can be drawn; {traj.model.system.name} "
+                     f"has coordinates {names}. Use animate_frames(t, points) with your own "
+                     "points.")
+
+
+def plot_arm(traj, snapshots=6, ax=None):
+    """Snapshots of a simulated pendulum or arm, faint to dark in time, and the tip's path.
+
+    Example:
+        >>> import robodyn as rd
+        >>> tr = rd.simulate(rd.models.pendulum(), [1.0], [0.0], (0, 1),
+        ...                  params={'m': 1, 'l': 1, 'g': 9.81})
+        >>> ax = rd.plotting.plot_arm(tr, snapshots=4)
+    """
+    points = arm_points(traj)
+    if isinstance(snapshots, bool) or not isinstance(snapshots, (int, np.integer)) \
+            or snapshots < 1:
+        raise ValueError(f"snapshots must be a positive whole number, got {snapshots!r}")
+    ax = _axes(ax)
+    ax.plot(points[:, -1, 0], points[:, -1, 1], color="C1", lw=1, label="tip path")
+    for k, i in enumerate(np.linspace(0, len(points) - 1, snapshots).round().astype(int)):
+        shade = 0.25 + 0.75 * (k + 1) / snapshots
+        ax.plot(points[i, :, 0], points[i, :, 1], "o-", color="C0", alpha=shade, lw=2.5,
+                mfc="white", label="arm" if k == snapshots - 1 else None)
+    ax.plot([0], [0], "ks", ms=7)
+    reach = np.abs(points).max() * 1.1 or 1.0
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     return ax

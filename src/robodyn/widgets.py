@@ -25,7 +25,7 @@ import numpy as np
 from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
 from .numeric import bind_parameters
-from .plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
+from .plotting import coordinate_label, plot_arm, plot_energy, plot_phase, plot_time_series
 from .simulate import simulate
 
 __all__ = ["Explorer", "explore"]
@@ -33,7 +33,8 @@ __all__ = ["Explorer", "explore"]
 _PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
           "qd": lambda tr, ax: plot_time_series(tr, "qd", ax),
           "energy": lambda tr, ax: plot_energy(tr, ax),
-          "phase": lambda tr, ax: plot_phase(tr, 0, ax)}
+          "phase": lambda tr, ax: plot_phase(tr, 0, ax),
+          "arm": lambda tr, ax: plot_arm(tr, ax=ax)}
 
 
 class Explorer:
@@ -162,7 +163,8 @@ def explore(system, params, q0=None, qd0=None, t_end=10.0, vary=None,
         t_end: simulated time span [s].
         vary: which parameters get sliders, as a list of names or a dict
             name -> (min, max); default: all, from 0 to three times the value.
-        plots: any of 'q', 'qd', 'energy', 'phase'.
+        plots: any of 'q', 'qd', 'energy', 'phase', and 'arm' (snapshots of a pendulum
+            or planar arm).
         tau: actuator forces, as for `rd.simulate`.
 
     Example:
