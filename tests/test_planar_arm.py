@@ -73,8 +73,13 @@ def test_sums_of_angles_stay_together():
 
 def test_energy_conserved_in_a_free_swing():
     arm = rd.models.planar_arm(2)
-    tr = rd.simulate(arm, [0.3, -0.8], [0.0, 0.0], (0, 10), params=P2)
-    assert np.ptp(tr.energy) / abs(tr.energy[0]) < 1e-8
+    num = arm.numeric(P2)
+    # the error is the integrator's, so it shrinks with the tolerance (DOP853 is 8th order)
+    drift = []
+    for rtol in (1e-10, 1e-12):
+        tr = rd.simulate(num, [0.3, -0.8], [0.0, 0.0], (0, 10), rtol=rtol, atol=rtol / 100)
+        drift.append(np.ptp(tr.energy) / abs(tr.energy[0]))
+    assert drift[0] < 3e-8 and drift[1] < 3e-10
 
 
 @pytest.mark.parametrize("bad", [0, -1, 2.0, "2", True, None])

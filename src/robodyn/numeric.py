@@ -1,10 +1,15 @@
 """From symbolic equations to fast numpy functions, with the parameters bound by name.
 
-`NumericModel` lambdifies M(q), C(q, q̇), G(q), the generalized forces Q and the
-energy once, with common-subexpression elimination and the parameter values
-substituted before code generation (so the generated code holds plain numbers).
-Every method takes one state, shape ``(n,)``, or a batch with a leading sample
-axis, shape ``(samples, n)``, and answers in kind.
+`NumericModel` evaluates M(q), C(q, q̇), G(q), the generalized forces Q, the
+inverse dynamics and the energy with code generated once per system (sympy's
+lambdify with common-subexpression elimination), the parameters passed in as
+numbers: a new set of parameter values (a slider moved) costs no code
+generation. Every method takes one state, shape ``(n,)``, or a batch with a
+leading sample axis, shape ``(samples, n)``, and answers in kind; batches are
+worked through in blocks, so that the temporaries stay small and in cache.
+The ODE right-hand side is a generated plain-Python function (the `math`
+module, q̈ solved in closed form or by an unrolled Cholesky factorization),
+the fastest way to evaluate a single state from Python.
 
 Example:
     >>> import robodyn as rd
@@ -14,6 +19,8 @@ Example:
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import sympy as sp
@@ -68,6 +75,108 @@ def bind_parameters(system, params):
     return bound
 
 
+class _Compiled:
+    """The generated functions of one system, parameters as trailing arguments.
+
+    Built once per LagrangianSystem (and kept on it); every NumericModel of that
+    system shares them.
+    """
+
+    def __init__(self, system):
+        n = self.n = system.n
+        q = sp.symbols(f"q0:{n}", real=True)
+        v = sp.symbols(f"v0:{n}", real=True)
+        a = sp.symbols(f"a0:{n}", real=True)
+        time = sp.Symbol("time", real=True)
+        p = sp.symbols(f"p0:{len(system.parameters)}", real=True)
+        plain_of = {**dict(zip(system.velocities, v, strict=True)),
+                    **dict(zip(system.accelerations, a, strict=True))}
+        coords = dict(zip(system.coordinates, q, strict=True))
+        params = dict(zip(system.parameters.values(), p, strict=True))
+
+        def plain(expr):  # q(t), q̇(t) -> plain symbols, t -> time, parameters -> p_k
+            expr = sp.sympify(expr).xreplace(plain_of).xreplace(coords)
+            return expr.xreplace(params).xreplace({t: time})
+
+        M = [plain(e) for e in system.mass_matrix]
+        C = [plain(e) for e in system.coriolis_matrix]
+        G = [plain(e) for e in system.gravity_vector]
+        Q = [plain(e) for e in system.forces]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
+        tau = list(sp.Matrix(n, n, M) * sp.Matrix(a) + sp.Matrix(h))
+        E = [plain(system.energy)]
+        allowed = set(q) | set(v) | set(a) | {time} | set(p)
+        for label, exprs in [("M", M), ("h", h), ("energy", E)]:
+            bad = set().union(*(e.free_symbols for e in exprs)) - allowed
+            if bad:
+                raise ValueError(f"{system.name}: {label} contains {sorted(map(str, bad))}, "
+                                 "which are neither coordinates nor parameters")
+        qv, qvt = [*q, *p], [*q, *v, time, *p]
+        self.M = sp.lambdify(qv, M, modules="numpy", cse=True)
+        self.C = sp.lambdify(qvt, C, modules="numpy", cse=True)
+        self.G = sp.lambdify(qv, G, modules="numpy", cse=True)
+        self.Q = sp.lambdify(qvt, Q, modules="numpy", cse=True)
+        self.h = sp.lambdify(qvt, h, modules="numpy", cse=True)
+        self.E = sp.lambdify(qvt, E, modules="numpy", cse=True)
+        # the whole inverse dynamics as one expression list: no (N, n, n) M in between
+        self.tau = sp.lambdify([*q, *v, *a, time, *p], tau, modules="numpy", cse=True)
+        self.rhs_source = _rhs_source(n, M, h, q, v, time, p)
+        self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
+
+
+def _rhs_source(n, M, h, q, v, time, p):
+    """Python source of f(time, y, tau) = (q̇, M⁻¹ (τ - h)) for plain floats.
+
+    M⁻¹ is applied in closed form for n ≤ 2 and by an unrolled Cholesky
+    factorization (M is symmetric positive definite) above.
+    """
+    from sympy.printing.pycode import PythonCodePrinter
+
+    printer = PythonCodePrinter({"fully_qualified_modules": False, "standard": "python3"})
+    upper = [(i, j) for i in range(n) for j in range(i, n)]
+    names = {s: s.name for s in (*q, *v, *p)} | {time: "time"}
+    replacements, reduced = sp.cse([M[i * n + j] for i, j in upper] + h,
+                                   symbols=sp.numbered_symbols("x"))
+    body = ["def rhs(time, y, tau=None):",
+            f"    {', '.join(names[s] for s in (*q, *v))}, = y.tolist()"]
+    body += [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
+    for (i, j), e in zip(upper, reduced):
+        body.append(f"    m{i}{j} = {printer.doprint(e)}")
+    for i, e in enumerate(reduced[len(upper):]):
+        body.append(f"    b{i} = -({printer.doprint(e)})")
+    body.append("    if tau is not None:")
+    body += [f"        b{i} += tau[{i}]" for i in range(n)]
+    if n == 1:
+        body.append("    a0 = b0 / m00")
+    elif n == 2:
+        body += ["    det = m00 * m11 - m01 * m01",
+                 "    a0 = (m11 * b0 - m01 * b1) / det",
+                 "    a1 = (m00 * b1 - m01 * b0) / det"]
+    else:  # M = L Lᵀ, then L z = b and Lᵀ a = z, unrolled
+        def m(i, j):
+            return f"m{min(i, j)}{max(i, j)}"
+        for j in range(n):
+            square = " - ".join([m(j, j)] + [f"L{j}{k} * L{j}{k}" for k in range(j)])
+            body.append(f"    d{j} = 1.0 / sqrt({square})")
+            for i in range(j + 1, n):
+                rest = "".join(f" - L{i}{k} * L{j}{k}" for k in range(j))
+                body.append(f"    L{i}{j} = ({m(i, j)}{rest}) * d{j}")
+        for i in range(n):
+            rest = "".join(f" - L{i}{k} * z{k}" for k in range(i))
+            body.append(f"    z{i} = (b{i}{rest}) * d{i}")
+        for i in reversed(range(n)):
+            rest = "".join(f" - L{k}{i} * a{k}" for k in range(i + 1, n))
+            body.append(f"    a{i} = (z{i}{rest}) * d{i}")
+    body.append(f"    return [{', '.join([names[s] for s in v] + [f'a{i}' for i in range(n)])}]")
+    return "\n".join(body) + "\n"
+
+
+# the functions generated code may call, by their plain names
+_MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+
+_BLOCK = 4096  # samples per block of a batch: the temporaries stay in cache
+
+
 class NumericModel:
     """Numeric M, C, G, inverse and forward dynamics and energy of a LagrangianSystem.
 
@@ -85,40 +194,14 @@ class NumericModel:
         self.system = system
         self.n = system.n
         self.params = bind_parameters(system, params)
-        n = self.n
-        self._q = sp.symbols(f"q0:{n}", real=True)
-        self._qd = sp.symbols(f"qd0:{n}", real=True)
-        values = {system.parameters[k]: sp.Float(v) for k, v in self.params.items()}
-
-        def plain(expr):
-            # q(t), q̇(t) -> plain symbols; parameters -> numbers.
-            to_q = dict(zip(system.coordinates, self._q, strict=True))
-            expr = sp.sympify(expr).xreplace(dict(zip(system.velocities, self._qd, strict=True)))
-            return expr.xreplace(to_q).xreplace(values)
-
-        M = [plain(e) for e in system.mass_matrix]
-        C = [plain(e) for e in system.coriolis_matrix]
-        G = [plain(e) for e in system.gravity_vector]
-        Q = [plain(e) for e in system.forces]
-        qd_vec = sp.Matrix(self._qd)
-        h = list(sp.Matrix(n, n, C) * qd_vec + sp.Matrix(G) - sp.Matrix(Q))
-        E = [plain(system.energy)]
-        for name, exprs in [("M", M), ("h", h)]:
-            bad = set().union(*(e.free_symbols for e in exprs)) - set(self._q) - \
-                set(self._qd) - {t}
-            if bad:
-                raise ValueError(f"{system.name}: {name} still contains {sorted(map(str, bad))}"
-                                 " after binding the parameters")
-        args_q, args_s = list(self._q), [*self._q, *self._qd, t]
-        # numpy versions for batches, math versions for the single-state ODE right-hand side
-        self._M = sp.lambdify(args_q, M, modules="numpy", cse=True)
-        self._C = sp.lambdify(args_s, C, modules="numpy", cse=True)
-        self._G = sp.lambdify(args_q, G, modules="numpy", cse=True)
-        self._Q = sp.lambdify(args_s, Q, modules="numpy", cse=True)
-        self._h = sp.lambdify(args_s, h, modules="numpy", cse=True)
-        self._E = sp.lambdify(args_s, E, modules="numpy", cse=True)
-        self._M_math = sp.lambdify(args_q, M, modules="math", cse=True)
-        self._h_math = sp.lambdify(args_s, h, modules="math", cse=True)
+        self._code = system._cached("compiled", lambda: _Compiled(system))
+        self._p = tuple(self.params.values())
+        # the right-hand side reads the parameters as globals p0, p1, ...: binding new
+        # values runs the compiled definition again, which takes microseconds
+        scope = dict(_MATH_NAMES)
+        scope.update({f"p{k}": value for k, value in enumerate(self._p)})
+        exec(self._code.rhs_code, scope)
+        self._rhs = scope["rhs"]
 
     def __repr__(self):
         values = ", ".join(f"{k}={v:g}" for k, v in self.params.items())
@@ -165,31 +248,31 @@ class NumericModel:
             array([[2.]])
         """
         (q,), batch, N = self._states(q=q)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
+        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
         return M if batch else M[0]
 
     def coriolis_matrix(self, q, qd):
         """C(q, q̇): (n, n), or (samples, n, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        C = self._fill(self._C(*q.T, *qd.T, 0.0), N, (self.n, self.n))
+        C = self._fill(self._code.C(*q.T, *qd.T, 0.0, *self._p), N, (self.n, self.n))
         return C if batch else C[0]
 
     def gravity_vector(self, q):
         """G(q) = ∂V/∂q: (n,), or (samples, n)."""
         (q,), batch, N = self._states(q=q)
-        G = self._fill(self._G(*q.T), N, (self.n,))
+        G = self._fill(self._code.G(*q.T, *self._p), N, (self.n,))
         return G if batch else G[0]
 
     def generalized_forces(self, q, qd, t=0.0):
         """The non-conservative generalized forces Q(q, q̇, t): (n,), or (samples, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        Q = self._fill(self._Q(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        Q = self._fill(self._code.Q(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         return Q if batch else Q[0]
 
     def bias(self, q, qd, t=0.0):
         """h = C(q, q̇) q̇ + G(q) - Q(q, q̇, t), the torque needed at zero acceleration."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         return h if batch else h[0]
 
     def inverse_dynamics(self, q, qd, qdd, t=0.0):
@@ -202,9 +285,14 @@ class NumericModel:
             array([4.])
         """
         (q, qd, qdd), batch, N = self._states(q=q, qd=qd, qdd=qdd)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
-        tau = np.einsum("sij,sj->si", M, qdd) + h
+        time = self._time(t, N)
+        tau = np.empty((N, self.n))
+        for start in range(0, N, _BLOCK):
+            block = slice(start, start + _BLOCK)
+            at = time if np.ndim(time) == 0 else time[block]
+            values = self._code.tau(*q[block].T, *qd[block].T, *qdd[block].T, at, *self._p)
+            for k, value in enumerate(values):
+                tau[block, k] = value  # a constant entry broadcasts here
         return tau if batch else tau[0]
 
     def forward_dynamics(self, q, qd, tau=None, t=0.0):
@@ -219,8 +307,8 @@ class NumericModel:
         if tau is None:
             tau = np.zeros(self.n)
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
+        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
         return qdd if batch else qdd[0]
 
@@ -233,35 +321,27 @@ class NumericModel:
             1.0
         """
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        E = self._fill(self._E(*q.T, *qd.T, 0.0), N, (1,))[:, 0]
+        E = self._fill(self._code.E(*q.T, *qd.T, 0.0, *self._p), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
     def ode_rhs(self, tau_fn=None):
         """The first-order right-hand side f(t, y), y = (q, q̇), for scipy's solve_ivp.
 
         `tau_fn(t, q, qd)` gives the actuator forces (None: no actuator). Single
-        states only, evaluated with the `math` module: this is the hot loop of
-        simulation.
+        states only: this is the hot loop of simulation, a generated plain-Python
+        function of floats.
+
+        Example:
+            >>> import numpy as np, robodyn as rd
+            >>> f = rd.models.spring_mass().numeric({'m': 2.0, 'k': 8.0}).ode_rhs()
+            >>> f(0.0, np.array([1.0, 0.5]))
+            [0.5, -4.0]
         """
-        n, Mf, hf = self.n, self._M_math, self._h_math
+        rhs, n = self._rhs, self.n
+        if tau_fn is None:
+            return rhs
 
-        def rhs(time, y):
-            args = y.tolist()
-            b = hf(*args, time)
-            if tau_fn is not None:
-                tau = tau_fn(time, y[:n], y[n:])
-                b = [tau[i] - b[i] for i in range(n)]
-            else:
-                b = [-v for v in b]
-            M = Mf(*args[:n])
-            if n == 1:
-                acc = [b[0] / M[0]]
-            elif n == 2:
-                a, bb, c, d = M
-                det = a * d - bb * c
-                acc = [(d * b[0] - bb * b[1]) / det, (a * b[1] - c * b[0]) / det]
-            else:
-                acc = np.linalg.solve(np.reshape(M, (n, n)), b).tolist()
-            return args[n:] + acc
+        def forced(time, y):
+            return rhs(time, y, tau_fn(time, y[:n], y[n:]))
 
-        return rhs
+        return forced
