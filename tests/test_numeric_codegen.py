@@ -31,7 +31,7 @@ def test_right_hand_side_equals_plain_evaluation(n):
         q, qd, tau = rng.uniform(-2, 2, (3, n))
         M, h = plain(arm, params, q, qd)
         expected = np.linalg.solve(M, tau - h)
-        forced = arm.numeric(params).ode_rhs(lambda t, q_, v_: tau)
+        forced = arm.numeric(params).ode_rhs(lambda t, q_, v_, tau=tau: tau)
         got = np.array(forced(0.0, np.r_[q, qd]))
         np.testing.assert_allclose(got[:n], qd, rtol=0, atol=0)
         np.testing.assert_allclose(got[n:], expected, rtol=1e-12, atol=1e-12)

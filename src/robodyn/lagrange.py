@@ -22,12 +22,25 @@ Example:
 from __future__ import annotations
 
 import sympy as sp
-from sympy.physics.mechanics import dynamicsymbols
-from sympy.physics.vector.printing import vlatex
 
 from ._validate import check_expression
 
-t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics
+t = sp.Symbol("t")  # the time symbol, the same as sympy.physics.mechanics.dynamicsymbols._t
+
+
+def dynamicsymbols(names, level=0, **assumptions):
+    """Functions of time t, as sympy.physics.mechanics.dynamicsymbols makes them.
+
+    sympy.physics.vector takes a third of a second to import, so it is loaded on
+    the first call rather than with robodyn.
+
+    Example:
+        >>> dynamicsymbols('q1 q2')
+        [q1(t), q2(t)]
+    """
+    from sympy.physics.vector import dynamicsymbols as make
+
+    return make(names, level, **assumptions)
 
 __all__ = ["LagrangianSystem", "dynamicsymbols", "t"]
 
@@ -369,8 +382,9 @@ class Derivation:
 
     def _lines(self):
         """One (left side, right side) pair of LaTeX per displayed equation."""
+        from sympy.physics.vector.printing import vlatex as lx  # (see dynamicsymbols)
+
         sys = self.system
-        lx = vlatex
         rows = [(r"L = T - V", lx(sys.lagrangian))]
         for i, (q, v) in enumerate(zip(sys.coordinates, sys.velocities, strict=True)):
             qs, vs = lx(q), lx(v)
