@@ -1,0 +1,194 @@
+"""The student-release tool: placeholders, cleared outputs, refusals, runnable copies."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+
+from robodyn.checking.release import (
+    PLACEHOLDER_TAG,
+    SOLUTION_TAG,
+    ReleaseError,
+    assigned_names,
+    release,
+    release_notebook,
+)
+
+LECTURES = Path(__file__).resolve().parent.parent / "lectures"
+SOL = {"tags": [SOLUTION_TAG]}
+
+
+def _out(text):
+    return new_output("execute_result", data={"text/plain": text}, execution_count=1)
+
+
+def small_notebook():
+    cells = [
+        new_markdown_cell("# Lecture 9\n\n**Exercise 9.1** Double w."),
+        new_code_cell("import robodyn as rd\nw = 3", outputs=[], execution_count=1),
+        new_code_cell("answer_w = 2 * w\nanswer_v: int = w + 1", metadata=SOL,
+                      outputs=[_out("6")], execution_count=2),
+        new_code_cell("print(answer_w)", outputs=[_out("[PASS] Correct.")], execution_count=3),
+        new_code_cell("w + 1", outputs=[_out("4")], execution_count=4),
+    ]
+    return new_notebook(cells=cells)
+
+
+def test_solution_becomes_marked_placeholder():
+    nb = small_notebook()
+    out = release_notebook(nb)
+    sol = out.cells[2]
+    assert sol.source == ("answer_w = rd.checking.NOT_ATTEMPTED  # your answer here\n"
+                          "answer_v = rd.checking.NOT_ATTEMPTED  # your answer here")
+    assert sol.metadata["tags"] == [PLACEHOLDER_TAG]
+    assert sol.outputs == [] and sol.execution_count is None
+    check = out.cells[3]
+    assert check.source == "print(answer_w)" and check.outputs == []
+    # everything else is kept, and the input is not changed
+    assert out.cells[0] == nb.cells[0] and out.cells[1] == nb.cells[1]
+    assert out.cells[4].outputs == nb.cells[4].outputs
+    assert nb.cells[2].source.startswith("answer_w = 2 * w")
+    assert nb.cells[2].metadata["tags"] == [SOLUTION_TAG]
+
+
+def test_other_tags_are_kept():
+    nb = small_notebook()
+    nb.cells[2].metadata["tags"] = ["nbval-ignore-output", SOLUTION_TAG]
+    assert release_notebook(nb).cells[2].metadata["tags"] == ["nbval-ignore-output",
+                                                              PLACEHOLDER_TAG]
+
+
+def test_a_cell_that_does_not_use_the_answer_keeps_its_outputs():
+    nb = small_notebook()
+    nb.cells[3].source = "w * 10"
+    assert release_notebook(nb).cells[3].outputs == nb.cells[3].outputs
+
+
+@pytest.mark.parametrize("source, words", [
+    ("answer = 1\nprint(answer)", "line 2 is 'print(answer)'"),
+    ("answer += 1", "only assignments"),
+    ("ex.answer = 1", "plain names only"),
+    ("answer = (", "not valid Python"),
+    ("", "is empty"),
+])
+def test_a_solution_cell_that_is_not_only_assignments_is_refused(source, words):
+    nb = small_notebook()
+    nb.cells[2].source = source
+    with pytest.raises(ReleaseError, match="lecture09.ipynb, cell 3") as info:
+        release_notebook(nb, name="lecture09.ipynb")
+    assert words in str(info.value)
+
+
+def test_a_markdown_cell_tagged_solution_is_refused():
+    nb = small_notebook()
+    nb.cells[0].metadata["tags"] = [SOLUTION_TAG]
+    with pytest.raises(ReleaseError, match="cell 1: only code cells"):
+        release_notebook(nb)
+
+
+def test_assigned_names_tuple_and_order():
+    assert assigned_names("b = 1\na, (c, b) = 2, (3, 4)") == ["b", "a", "c"]
+
+
+def test_release_a_file_and_a_folder(tmp_path):
+    src = tmp_path / "src"
+    src.mkdir()
+    nbformat.write(small_notebook(), src / "09_x.ipynb")
+    (src / "notes.md").write_text("not a notebook")
+    written = release(src, tmp_path / "out")
+    assert written == [tmp_path / "out" / "09_x.ipynb"]
+    back = nbformat.read(written[0], as_version=4)
+    assert back.cells[2].metadata["tags"] == [PLACEHOLDER_TAG]
+    assert release(src / "09_x.ipynb", tmp_path / "one") == [tmp_path / "one" / "09_x.ipynb"]
+
+
+@pytest.mark.parametrize("case", ["same", "inside", "contains", "file-parent"])
+def test_refuses_to_write_over_its_input(tmp_path, case):
+    src = tmp_path / "lectures"
+    src.mkdir()
+    nbformat.write(small_notebook(), src / "09_x.ipynb")
+    before = (src / "09_x.ipynb").read_bytes()
+    source, out = {"same": (src, src), "inside": (src, src / "student"),
+                   "contains": (src, tmp_path), "file-parent": (src / "09_x.ipynb", src)}[case]
+    with pytest.raises(ReleaseError, match="overwrite the instructor's notebooks"):
+        release(source, out)
+    assert sorted(p.name for p in src.iterdir()) == ["09_x.ipynb"]
+    assert (src / "09_x.ipynb").read_bytes() == before
+
+
+def test_refuses_missing_and_non_notebook_input(tmp_path):
+    with pytest.raises(ReleaseError, match="does not exist"):
+        release(tmp_path / "nope", tmp_path / "out")
+    (tmp_path / "a.md").write_text("# hi")
+    with pytest.raises(ReleaseError, match="is not a notebook"):
+        release(tmp_path / "a.md", tmp_path / "out")
+    (tmp_path / "b.ipynb").write_text("{ not json")
+    with pytest.raises(ReleaseError, match="not a readable Jupyter notebook"):
+        release(tmp_path / "b.ipynb", tmp_path / "out")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(ReleaseError, match="holds no notebooks"):
+        release(empty, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def _cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "robodyn.release", *args], cwd=cwd,
+                          capture_output=True, text=True)
+
+
+def test_cli_refusals_exit_2_without_traceback(tmp_path):
+    src = tmp_path / "lectures"
+    src.mkdir()
+    nbformat.write(small_notebook(), src / "09_x.ipynb")
+    for args in (["lectures", "--out", "lectures/student"], ["missing", "--out", "out"],
+                 ["lectures", "--out", "."]):
+        done = _cli(*args, cwd=tmp_path)
+        assert done.returncode == 2, args
+        assert "error:" in done.stderr and "Traceback" not in done.stderr, done.stderr
+    done = _cli("lectures", "--out", "student", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "released student/09_x.ipynb" in done.stdout
+    assert _cli("--help", cwd=tmp_path).returncode == 0
+
+
+# The real lectures: released copies run top to bottom and every check says "not attempted".
+
+@pytest.fixture(scope="module")
+def released_lectures(tmp_path_factory):
+    out = tmp_path_factory.mktemp("student")
+    paths = release(LECTURES, out)
+    runs = {}
+    for path in paths:
+        nb = nbformat.read(path, as_version=4)
+        NotebookClient(nb, timeout=300, kernel_name="python3",
+                       resources={"metadata": {"path": str(LECTURES)}}).execute()
+        runs[path.name] = nb
+    return runs
+
+
+def test_every_lecture_is_released(released_lectures):
+    assert sorted(released_lectures) == sorted(p.name for p in LECTURES.glob("*.ipynb"))
+
+
+def test_released_lectures_run_and_checks_say_not_attempted(released_lectures):
+    for name, nb in released_lectures.items():
+        original = nbformat.read(LECTURES / name, as_version=4)
+        n_solutions = sum(SOLUTION_TAG in c.metadata.get("tags", []) for c in original.cells)
+        assert n_solutions >= 1, f"{name} has no exercise solution cells"
+        placeholders = [i for i, c in enumerate(nb.cells)
+                        if PLACEHOLDER_TAG in c.metadata.get("tags", [])]
+        assert len(placeholders) == n_solutions, name
+        for i, cell in enumerate(nb.cells):
+            assert SOLUTION_TAG not in cell.metadata.get("tags", []), (name, i)
+            errors = [o for o in cell.get("outputs", []) if o.output_type == "error"]
+            assert not errors, (name, i, errors)
+        for i in placeholders:
+            check = nb.cells[i + 1]
+            text = "".join(o.get("data", {}).get("text/plain", "") + o.get("text", "")
+                           for o in check.outputs)
+            assert "not attempted" in text.lower(), (name, i + 1, check.source, text)
