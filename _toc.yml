@@ -9,3 +9,4 @@ parts:
   - caption: Reference
     chapters:
       - file: book/notation
+      - file: book/references
