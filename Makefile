@@ -1,10 +1,16 @@
 # The course's two commands: `make book` and `make test` (see README.md).
-VENV   := .venv
-PY     := $(VENV)/bin/python
-STAMP  := $(VENV)/.installed
-BUILD  := _build/html
+VENV    := .venv
+PY      := $(VENV)/bin/python
+STAMP   := $(VENV)/.installed
+BUILD   := _build/html
+# The student build: the lectures released by `python -m robodyn.release` (solutions
+# replaced by placeholders) in a copy of the book's sources, built on their own.
+STUDENT_SRC := _build/student-src
+STUDENT     := _build/student
+JB      := $(VENV)/bin/jupyter-book build
+JBFLAGS := -W -n --keep-going
 
-.PHONY: book test lab notebooks setup clean
+.PHONY: book book-student test test-browser lab notebooks setup clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -15,17 +21,34 @@ $(STAMP): requirements.txt pyproject.toml
 setup: $(STAMP)
 
 book: $(STAMP)
-	$(VENV)/bin/jupyter-book build . -W -n --keep-going
+	$(JB) . $(JBFLAGS)
 	@echo
 	@echo "The course is built: open $(CURDIR)/$(BUILD)/index.html"
 
+book-student: $(STAMP)
+	rm -rf $(STUDENT_SRC) $(STUDENT)
+	mkdir -p $(STUDENT_SRC)
+	cp -r _toc.yml book $(STUDENT_SRC)/
+	sed 's/^title: "\(.*\)"/title: "\1 (student edition)"/' _config.yml > $(STUDENT_SRC)/_config.yml
+	$(PY) -m robodyn.release lectures --out $(STUDENT_SRC)/lectures --quiet
+	$(JB) $(STUDENT_SRC) --path-output $(STUDENT) $(JBFLAGS)
+	@echo
+	@echo "The student edition is built: open $(CURDIR)/$(STUDENT)/_build/html/index.html"
+
 test: $(STAMP)
-	$(PY) -m pytest tests -p no:cacheprovider
+	$(PY) -m pytest tests -p no:cacheprovider --ignore=tests/test_browser.py
 	$(PY) -m pytest --nbval lectures --nbval-sanitize-with lectures/sanitize.cfg \
 	    --nbval-cell-timeout=120 -p no:cacheprovider
 	$(VENV)/bin/ruff check src tests tools lectures benchmarks
 	rm -rf _build
-	$(VENV)/bin/jupyter-book build . -W -n --keep-going
+	$(JB) . $(JBFLAGS)
+	$(MAKE) --no-print-directory book-student
+	$(MAKE) --no-print-directory test-browser
+
+# Every page of both builds in headless Chromium (installed with apt-get when it is
+# missing and we are root; skipped with a message otherwise).
+test-browser: $(STAMP)
+	ROBODYN_INSTALL_CHROMIUM=1 $(PY) -m pytest tests/test_browser.py -p no:cacheprovider -rs
 
 lab: $(STAMP)
 	$(PY) -m pip install --quiet jupyterlab

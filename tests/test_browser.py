@@ -37,7 +37,8 @@ from urllib.parse import unquote, urlsplit
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-BUILDS = {"book": ROOT / "_build" / "html", "student": ROOT / "_build" / "student" / "html"}
+BUILDS = {"book": ROOT / "_build" / "html",
+          "student": ROOT / "_build" / "student" / "_build" / "html"}
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--remote-debugging-pipe"]

@@ -192,3 +192,50 @@ def test_released_lectures_run_and_checks_say_not_attempted(released_lectures):
             text = "".join(o.get("data", {}).get("text/plain", "") + o.get("text", "")
                            for o in check.outputs)
             assert "not attempted" in text.lower(), (name, i + 1, check.source, text)
+
+
+# The book's solution folding (book/_ext/solutions.py) works from the same tag.
+
+def _solutions_extension(monkeypatch):
+    import importlib.util
+    path = LECTURES.parent / "book" / "_ext" / "solutions.py"
+    spec = importlib.util.spec_from_file_location("book_solutions", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    warnings = []
+    monkeypatch.setattr(module.logger, "warning", lambda msg, **kw: warnings.append(msg))
+    return module, warnings
+
+
+def test_book_folds_solution_cells_behind_show_solution(monkeypatch):
+    ext, warnings = _solutions_extension(monkeypatch)
+    nb = {"cells": [{"cell_type": "markdown", "source": "**Exercise 9.1** Double w."},
+                    {"cell_type": "code", "source": "a = 1", "metadata": {"tags": ["solution"]}},
+                    {"cell_type": "code", "source": "check(a)", "metadata": {}}]}
+    assert ext.fold_solutions(nb, "lectures/09_x") == 1
+    assert nb["cells"][1]["metadata"]["tags"] == ["solution", "hide-input"]
+    assert nb["cells"][1]["metadata"]["mystnb"]["code_prompt_show"] == "Show solution"
+    assert nb["cells"][2]["metadata"].get("tags") == []
+    assert warnings == []
+
+
+@pytest.mark.parametrize("task, expected", [
+    ("Some text without a number.", "without an 'Exercise N.k' task"),
+    ("**Exercise 8.1** wrong lecture", "numbered 8.1, expected 9.1"),
+    ("**Exercise 9.2** skipped 9.1", "numbered 9.2, expected 9.1"),
+])
+def test_book_warns_when_the_exercise_convention_is_broken(monkeypatch, task, expected):
+    ext, warnings = _solutions_extension(monkeypatch)
+    nb = {"cells": [{"cell_type": "markdown", "source": task},
+                    {"cell_type": "code", "source": "a = 1", "metadata": {"tags": ["solution"]}}]}
+    ext.fold_solutions(nb, "lectures/09_x")
+    assert len(warnings) == 1 and expected in warnings[0]
+
+
+def test_every_lecture_follows_the_exercise_convention(monkeypatch):
+    ext, warnings = _solutions_extension(monkeypatch)
+    for path in sorted(LECTURES.glob("*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        assert ext.fold_solutions(nb, f"lectures/{path.stem}") >= 1, path.name
+        release_notebook(nb, name=path.name)  # every solution cell is releasable
+    assert warnings == []
