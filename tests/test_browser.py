@@ -1,10 +1,11 @@
 """The built course pages in a real browser: headless Chromium over the DevTools protocol.
 
 For every page of the built book (``_build/html``, and the student build
-``_build/student/html`` when it exists) it asserts that
+``_build/student/_build/html`` when it exists) it asserts that
 
 - every TeX formula rendered: each Sphinx math element holds a MathJax container,
-  no MathJax error, and no raw ``\\(``, ``\\[`` or ``$$`` is left in the text;
+  no MathJax error, and no raw ``\\(``, ``\\[``, ``$$`` or ``$\\cmd ...$`` is left
+  in the text (code blocks excepted);
 - nothing is loaded from another host (scripts, stylesheets, fonts, images): every
   request the page makes is to a local file (links such as Binder/Colab are fine);
 - no console error, no uncaught exception, no failed load;
@@ -223,6 +224,8 @@ _INSPECT = r"""(() => {
   const raw = ['\\(', '\\)', '\\[', '\\]', '$$'].filter(s => text.includes(s))
       .map(s => s + ' in "' + text.slice(Math.max(0, text.indexOf(s) - 30),
                                          text.indexOf(s) + 40).replace(/\s+/g, ' ') + '"');
+  const dollar = text.match(/\$[^$\n]{0,200}?(\\[A-Za-z]+|[_^])[^$\n]{0,200}?\$/);
+  if (dollar) raw.push('$...$ in "' + dollar[0].slice(0, 70) + '"');
   const images = [...document.images].map(i => ({src: i.currentSrc || i.src,
       ok: i.complete && i.naturalWidth > 0}));
   const media = [...document.querySelectorAll('video[src], source[src], audio[src], '
@@ -369,6 +372,7 @@ def test_checker_passes_a_good_page(browser, tmp_path):
     ('<a href="other.html#nowhere">x</a>', "broken link: no #nowhere"),
     ('<a href="#nowhere">x</a>', "broken link: no #nowhere"),
     ("<p>the energy $$E = T + V$$ in raw TeX</p>", "raw TeX"),
+    ("<p>the angle $\\theta_1$ in raw TeX</p>", "raw TeX left in the text: $...$"),
     ('<span class="math">\\(x^2\\)</span>', "formula not rendered"),
     ('<img src="missing.png">', "image missing"),
     ("<script>console.error('boom')</script>", "console error: boom"),
