@@ -79,6 +79,14 @@ def chromium_or_reason():
     return (exe, None) if exe else (None, "apt-get installed chromium but it is not on PATH")
 
 
+# Runs in the page after its load event: resolves once MathJax (if any) has typeset.
+_SETTLE = ("(async () => { for (let i = 0; i < 100 && window.MathJax"
+           " && !(MathJax.startup && MathJax.startup.promise); i++)"
+           " await new Promise(r => setTimeout(r, 50));"
+           " if (window.MathJax && MathJax.startup) await MathJax.startup.promise;"
+           " await new Promise(r => setTimeout(r, 300)); })()")
+
+
 # ---------------------------------------------------------------------------------
 # A minimal DevTools-protocol client over --remote-debugging-pipe (standard library)
 
@@ -169,22 +177,41 @@ class Browser:
         """Load url; return the protocol events seen until it and its math have settled."""
         self.drain()
         self.call("Page.navigate", session=True, url=url)
+        return self.settle(timeout)
+
+    def settle(self, timeout=30):
+        """Wait for the load event and for MathJax; return the events seen meanwhile.
+
+        A page that moves on by itself (index.html redirects to the intro) is
+        followed: the checks then apply to where it lands.
+        """
         events, deadline = [], time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            try:
-                event = self.events.get(timeout=deadline - time.monotonic())
-            except queue.Empty:
+        for _ in range(3):  # the page itself, and up to two redirects
+            while time.monotonic() < deadline:
+                try:
+                    event = self.events.get(timeout=max(0.01, deadline - time.monotonic()))
+                except queue.Empty:
+                    break
+                events.append(event)
+                if event.get("method") == "Page.loadEventFired":
+                    break
+            try:  # MathJax typesets after the load event; wait for it (and late scripts)
+                self.evaluate(_SETTLE)
                 break
-            events.append(event)
-            if event.get("method") == "Page.loadEventFired":
-                break
-        # MathJax typesets after the load event; wait for it (and for late scripts)
-        self.evaluate("(async () => { for (let i = 0; i < 100 && window.MathJax"
-                      " && !(MathJax.startup && MathJax.startup.promise); i++)"
-                      " await new Promise(r => setTimeout(r, 50));"
-                      " if (window.MathJax && MathJax.startup) await MathJax.startup.promise;"
-                      " await new Promise(r => setTimeout(r, 300)); })()")
+            except RuntimeError as exc:
+                if "navigated" not in str(exc):
+                    raise
         return events + self.drain()
+
+    def inspect(self, events):
+        """Run the DOM checks in the page (following a late redirect); adds to events."""
+        for attempt in range(3):
+            try:
+                return self.evaluate(_INSPECT)
+            except RuntimeError as exc:
+                if "navigated" not in str(exc) or attempt == 2:
+                    raise
+                events += self.settle()
 
     def screenshot(self, url, path, width=1200, height=1600):
         self.call("Emulation.setDeviceMetricsOverride", session=True, width=width,
@@ -270,7 +297,7 @@ def check_page(browser, page: Path) -> list[str]:
     """Open one page; return its problems as sentences (empty: the page is fine)."""
     url = page.resolve().as_uri()
     events = browser.open(url)
-    dom = browser.evaluate(_INSPECT)
+    dom = browser.inspect(events)
     problems = []
     requested = {}
     for event in events:
