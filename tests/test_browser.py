@@ -50,8 +50,9 @@ LOCAL_SCHEMES = {"file", "data", "blob", "about"}
 # Finding (or installing) Chromium
 
 def _find_chromium():
-    for name in (os.environ.get("ROBODYN_CHROMIUM"), "chromium", "chromium-browser"):
-        if name and shutil.which(name):
+    chosen = os.environ.get("ROBODYN_CHROMIUM")
+    for name in [chosen] if chosen else ["chromium", "chromium-browser"]:
+        if shutil.which(name):
             return shutil.which(name)
     return None
 
@@ -370,6 +371,19 @@ def browser():
     b = Browser(exe)
     yield b
     b.close()
+
+
+def test_without_chromium_the_reason_is_clear(monkeypatch):
+    monkeypatch.delenv("ROBODYN_CHROMIUM", raising=False)
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.setenv("ROBODYN_INSTALL_CHROMIUM", "1")
+    monkeypatch.setattr(os, "geteuid", lambda: 1000)
+    exe, reason = chromium_or_reason()
+    assert exe is None and "cannot be installed here (needs apt-get and root)" in reason
+    monkeypatch.delenv("ROBODYN_INSTALL_CHROMIUM")
+    assert "chromium is not installed" in chromium_or_reason()[1]
+    monkeypatch.setenv("ROBODYN_CHROMIUM", "/nonexistent/chrome")
+    assert "is not a program" in chromium_or_reason()[1]
 
 
 PNG = base64.b64decode("iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mP8"
