@@ -463,11 +463,15 @@ def test_lecture_pages_have_math_figures_and_exercises(browser, kind):
             binder: !!document.querySelector('a[href^="https://mybinder.org/"]'),
             colab: !!document.querySelector('a[href^="https://colab.research.google.com/"]'),
             placeholders: (document.body.innerText.match(/NOT_ATTEMPTED/g) || []).length,
+            widgetCells: [...document.querySelectorAll('div.cell')]
+                .filter(c => /widgets\\.explore/.test(c.querySelector('.cell_input')?.textContent))
+                .map(c => !!c.querySelector('.cell_output img')),
         }))()""")
         name = page.name
         assert found["mjx"] > 10 and found["images"] >= 1 and found["eqno"] >= 1, (name, found)
         assert found["exercises"] >= 2, (name, found)
         assert found["download"] and found["binder"] and found["colab"], (name, found)
+        assert all(found["widgetCells"]), f"{name}: a widget cell without its static figure"
         if kind == "book":  # every solution folded behind "Show solution"
             assert found["toggles"] and set(found["toggles"]) == {"Show solution"}, found
             assert found["folded"] == len(found["toggles"]), found
