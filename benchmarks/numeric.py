@@ -1,0 +1,232 @@
+"""Speed of robodyn's numeric layer beside Pinocchio, and of what a student feels.
+
+Usage: python benchmarks/numeric.py [--quick]
+
+Prints medians over repeated runs, in one process, side by side with the
+peers, and the ratios that the speed goals are stated in:
+
+- inverse dynamics over 100,000 samples (n = 2 and 6): NumericModel.inverse_dynamics
+  in one batched call against pinocchio.rnea called in a Python loop;
+- forward dynamics of one state (the ODE right-hand side) against pinocchio.aba;
+- a 10 s free swing of the 2R arm: rd.simulate against the same integrator
+  (DOP853, rtol 1e-10, atol 1e-12) driven by pinocchio.aba, with the energy drift;
+- memory of the 100,000-sample batch above its input and output arrays;
+- a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
+- `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time.
+
+Pinocchio is optional (``pip install pin``): without it its columns are skipped
+with a message. This machine is shared: compare the ratios of one run.
+"""
+
+import statistics
+import subprocess
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import robodyn as rd
+
+ROOT = Path(__file__).resolve().parent.parent
+QUICK = "--quick" in sys.argv
+
+try:
+    import pinocchio as pin
+except ImportError:
+    pin = None
+
+
+def arm_params(n):
+    """Unequal link parameters, the same for robodyn and Pinocchio."""
+    rng = np.random.default_rng(n)
+    p = {}
+    for i in range(1, n + 1):
+        length = float(rng.uniform(0.4, 1.0))
+        p |= {f"m{i}": float(rng.uniform(0.5, 2.0)), f"l{i}": length,
+              f"r{i}": float(rng.uniform(0.3, 0.6)) * length,
+              f"I{i}": float(rng.uniform(0.01, 0.1))}
+    return p | {"g": 9.81}
+
+
+def pinocchio_arm(n, p):
+    """The planar arm as a Pinocchio model: revolute z joints, gravity along -y."""
+    model = pin.Model()
+    parent, placement = 0, pin.SE3.Identity()
+    for i in range(1, n + 1):
+        joint = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i}")
+        inertia = np.diag([1e-6, 1e-6, p[f"I{i}"]])  # about the centre of mass
+        model.appendBodyToJoint(joint, pin.Inertia(p[f"m{i}"], np.array([p[f"r{i}"], 0, 0]),
+                                                   inertia), pin.SE3.Identity())
+        parent = joint
+        placement = pin.SE3(np.eye(3), np.array([p[f"l{i}"], 0.0, 0.0]))
+    model.gravity.linear = np.array([0.0, -p["g"], 0.0])
+    return model, model.createData()
+
+
+def median_time(fn, repeat=7, number=1):
+    """Median wall-clock seconds of one call of fn (each timing averages `number` calls)."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - start) / number)
+    return statistics.median(times)
+
+
+def fmt(seconds):
+    for unit, scale in (("s", 1), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
+        if seconds >= scale:
+            return f"{seconds / scale:.3g} {unit}"
+    return f"{seconds:.3g} s"
+
+
+def row(what, ours, peer=None, goal=""):
+    ratio = f"{peer / ours:6.2f}x" if peer else "     -"
+    print(f"  {what:<46} {fmt(ours):>10} {fmt(peer) if peer else '-':>10} {ratio}  {goal}")
+
+
+def inverse_dynamics(n, samples=100_000):
+    p = arm_params(n)
+    num = rd.models.planar_arm(n).numeric(p)
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.uniform(-2, 2, (3, samples, n))
+    ours = median_time(lambda: num.inverse_dynamics(q, qd, qdd), repeat=5 if QUICK else 9)
+    peer = None
+    if pin is not None:
+        model, data = pinocchio_arm(n, p)
+        rows = slice(0, 10_000)  # a loop over 10,000 samples, scaled to 100,000
+
+        def loop():
+            for a, b, c in zip(q[rows], qd[rows], qdd[rows]):
+                pin.rnea(model, data, a, b, c)
+        peer = median_time(loop, repeat=3 if QUICK else 5) * samples / 10_000
+        tau_pin = np.array([pin.rnea(model, data, a, b, c).copy()
+                            for a, b, c in zip(q[:200], qd[:200], qdd[:200])])
+        assert np.allclose(tau_pin, num.inverse_dynamics(q[:200], qd[:200], qdd[:200]),
+                           rtol=1e-9, atol=1e-9), "Pinocchio's arm differs from robodyn's"
+    goal = "goal >= 10x" if n == 2 else "goal >= 5x"
+    row(f"inverse dynamics, {samples:,} samples, n={n}", ours, peer, goal)
+    # memory above the arrays themselves (numpy reports its allocations to tracemalloc)
+    tracemalloc.start()
+    base = tracemalloc.get_traced_memory()[0]
+    tau = num.inverse_dynamics(q, qd, qdd)
+    peak = tracemalloc.get_traced_memory()[1] - base - tau.nbytes
+    tracemalloc.stop()
+    print(f"  {'  memory above input and output arrays':<46} {peak / 1e6:>7.1f} MB"
+          f"{'':>19}goal <= 50 MB")
+
+
+def forward_dynamics(n):
+    p = arm_params(n)
+    rhs = rd.models.planar_arm(n).numeric(p).ode_rhs()
+    rng = np.random.default_rng(1)
+    y = rng.uniform(-1, 1, 2 * n)
+    calls = 20_000 if QUICK else 100_000
+    ours = median_time(lambda: rhs(0.0, y), repeat=7, number=calls)
+    peer = None
+    if pin is not None:
+        model, data = pinocchio_arm(n, p)
+        q, v, tau = y[:n], y[n:], np.zeros(n)
+        peer = median_time(lambda: pin.aba(model, data, q, v, tau), repeat=7, number=calls)
+        assert np.allclose(pin.aba(model, data, q, v, tau), rhs(0.0, y)[n:], rtol=1e-9)
+    goal = "goal >= 1x" if n == 2 else "goal >= 0.33x"
+    row(f"forward dynamics, one state, n={n}", ours, peer, goal)
+
+
+def free_swing():
+    p = arm_params(2)
+    num = rd.models.planar_arm(2).numeric(p)
+    q0, qd0 = [0.3, -0.8], [0.0, 0.0]
+    traj = rd.simulate(num, q0, qd0, (0, 10))
+    drift = float(np.ptp(traj.energy) / abs(traj.energy[0]))
+    ours = median_time(lambda: rd.simulate(num, q0, qd0, (0, 10)), repeat=5)
+    peer = None
+    if pin is not None:
+        model, data = pinocchio_arm(2, p)
+        zero = np.zeros(2)
+
+        def rhs(time, y):
+            return np.concatenate([y[2:], pin.aba(model, data, y[:2], y[2:], zero)])
+        t_eval = traj.t
+
+        def pinocchio_swing():
+            return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=t_eval,
+                             rtol=1e-10, atol=1e-12)
+        peer = median_time(pinocchio_swing, repeat=5)
+        print(f"  {'  (right-hand-side calls: robodyn / Pinocchio)':<46} "
+              f"{solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method='DOP853', rtol=1e-10, atol=1e-12).nfev:>10} "  # noqa: E501
+              f"{pinocchio_swing().nfev:>10}")
+    row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
+    print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift:>10.2e}"
+          f"{'':>19}goal <= 1e-9")
+
+
+def widget_update():
+    try:
+        import io
+
+        import matplotlib
+        matplotlib.use("Agg")
+        import robodyn.widgets  # noqa: F401
+    except ImportError as exc:
+        print(f"  widget update: skipped ({exc})")
+        return
+    p = arm_params(2)
+    explorer = rd.widgets.explore(rd.models.planar_arm(2), p, q0=[0.5, 0.0], t_end=4.0,
+                                  plots=("arm", "q"))
+    slider = explorer.sliders["m2"]
+    values = iter(np.linspace(p["m2"] * 0.5, p["m2"] * 1.5, 1000))
+
+    def move():  # the slider moves, the figure is simulated, drawn and rendered to PNG
+        slider.value = float(next(values))
+        explorer._figure.savefig(io.BytesIO(), format="png", dpi=80)
+    row("widget update of the 2R explorer (sim + PNG)", median_time(move, repeat=7),
+        None, "goal <= 100 ms")
+
+
+def import_time():
+    code = ("import time; t0 = time.perf_counter(); import sympy, numpy, scipy.integrate; "
+            "t1 = time.perf_counter(); import robodyn; t2 = time.perf_counter(); "
+            "print(t1 - t0, t2 - t1)")
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           check=True).stdout.split() for _ in range(3 if QUICK else 5)]
+    base = statistics.median(float(r[0]) for r in runs)
+    extra = statistics.median(float(r[1]) for r in runs)
+    print(f"  {'import sympy, numpy, scipy':<46} {fmt(base):>10}")
+    row("import robodyn on top of them", extra, None, "goal <= 0.5 s")
+
+
+def notebooks():
+    try:
+        import nbformat
+        from nbclient import NotebookClient
+    except ImportError as exc:
+        print(f"  notebooks: skipped ({exc})")
+        return
+    for path in sorted((ROOT / "lectures").glob("[0-9]*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        start = time.perf_counter()
+        NotebookClient(nb, timeout=120, kernel_name="python3",
+                       resources={"metadata": {"path": str(path.parent)}}).execute()
+        row(f"notebook {path.name}", time.perf_counter() - start, None, "goal <= 10 s")
+
+
+if __name__ == "__main__":
+    if pin is None:
+        print("Pinocchio is not installed (pip install pin): its columns are skipped.\n")
+    else:
+        print(f"Pinocchio {pin.__version__}\n")
+    print(f"  {'what':<46} {'robodyn':>10} {'peer':>10}  peer/robodyn")
+    for n in (2, 6):
+        inverse_dynamics(n)
+    for n in (2, 6):
+        forward_dynamics(n)
+    free_swing()
+    widget_update()
+    import_time()
+    if not QUICK:
+        notebooks()
