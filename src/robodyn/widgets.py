@@ -121,18 +121,24 @@ class Explorer:
                         rtol=1e-8, atol=1e-10)
 
     def figure(self):
-        """A new figure of the current simulation (closed from pyplot: the caller owns it)."""
+        """The figure of the current simulation, redrawn in place (closed from pyplot)."""
         self.trajectory = self.simulate()
-        fig, axes = plt.subplots(1, len(self.plots), figsize=(4.2 * len(self.plots), 3.0),
-                                 layout="constrained", squeeze=False)
-        for ax, p in zip(axes[0], self.plots, strict=True):
+        if getattr(self, "_figure", None) is None:
+            k = len(self.plots)
+            fig, axes = plt.subplots(1, k, figsize=(4.2 * k, 3.0), squeeze=False)
+            # a fixed layout: re-running a layout engine on every slider move is slow
+            fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17,
+                                top=0.95, wspace=0.3)
+            plt.close(fig)
+            self._figure, self._axes = fig, list(axes[0])
+        for ax, p in zip(self._axes, self.plots, strict=True):
+            ax.clear()
             _PLOTS[p](self.trajectory, ax)
-        plt.close(fig)
-        return fig
+        return self._figure
 
     def update(self):
         """Re-simulate and redraw into the widget's output area."""
-        fig = self._figure = self.figure()
+        fig = self.figure()
         from IPython import get_ipython
         if get_ipython() is None:  # plain Python: no notebook to show it in
             return
