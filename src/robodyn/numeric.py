@@ -111,17 +111,27 @@ class _Compiled:
             if bad:
                 raise ValueError(f"{system.name}: {label} contains {sorted(map(str, bad))}, "
                                  "which are neither coordinates nor parameters")
-        qv, qvt = [*q, *p], [*q, *v, time, *p]
-        self.M = sp.lambdify(qv, M, modules="numpy", cse=True)
-        self.C = sp.lambdify(qvt, C, modules="numpy", cse=True)
-        self.G = sp.lambdify(qv, G, modules="numpy", cse=True)
-        self.Q = sp.lambdify(qvt, Q, modules="numpy", cse=True)
-        self.h = sp.lambdify(qvt, h, modules="numpy", cse=True)
-        self.E = sp.lambdify(qvt, E, modules="numpy", cse=True)
-        # the whole inverse dynamics as one expression list: no (N, n, n) M in between
-        self.tau = sp.lambdify([*q, *v, *a, time, *p], tau, modules="numpy", cse=True)
+        qv, qvt = list(q), [*q, *v, time]
+        self.batch = {"M": _Batch(qv, M, p), "C": _Batch(qvt, C, p), "G": _Batch(qv, G, p),
+                      "Q": _Batch(qvt, Q, p), "h": _Batch(qvt, h, p), "E": _Batch(qvt, E, p),
+                      # the whole inverse dynamics as one expression list: no (N, n, n) M
+                      "tau": _Batch([*q, *v, *a, time], tau, p)}
         self.rhs_source = _rhs_source(n, M, h, q, v, time, p)
         self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
+
+
+class _Batch:
+    """A numpy function of the state for batches, its parameter-only parts hoisted out.
+
+    ``constants(*params)`` gives the numbers the parameters fold into, computed once
+    per parameter set; ``function(*state, *constants)`` evaluates the expressions.
+    """
+
+    def __init__(self, args, exprs, params):
+        hoisted, constants = _hoist_constants(exprs, set(params))
+        names = [sp.Symbol(k, real=True) for k in constants]
+        self.function = sp.lambdify([*args, *names], hoisted, modules="numpy", cse=True)
+        self.constants = sp.lambdify(list(params), list(constants.values()), modules="math")
 
 
 def _rhs_source(n, M, h, q, v, time, p):
@@ -135,10 +145,21 @@ def _rhs_source(n, M, h, q, v, time, p):
     printer = PythonCodePrinter({"fully_qualified_modules": False, "standard": "python3"})
     upper = [(i, j) for i in range(n) for j in range(i, n)]
     names = {s: s.name for s in (*q, *v, *p)} | {time: "time"}
-    replacements, reduced = sp.cse([M[i * n + j] for i, j in upper] + h,
-                                   symbols=sp.numbered_symbols("x"))
-    body = ["def rhs(time, y, tau=None):",
-            f"    {', '.join(names[s] for s in (*q, *v))}, = y.tolist()"]
+    # M's entries expanded: each term is then (parameters) x (a cosine), folded to k x cos
+    # with M expanded each of its terms is (parameters) x (a cosine), all folded into one
+    # number, but the factored form can share more: keep whichever needs fewer operations
+    variants = []
+    for entries in ([M[i * n + j] for i, j in upper], [sp.expand(M[i * n + j]) for i, j in upper]):
+        exprs, constants = _hoist_constants(entries + h, set(p))
+        replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"))
+        cost = sp.count_ops([e for _, e in replacements] + list(reduced))
+        variants.append((cost, len(variants), constants, replacements, reduced))
+    _, _, constants, replacements, reduced = min(variants)
+    # the parameter-only parts run once, when the definition is executed (the parameters
+    # bound); the function itself does only the work that depends on the state
+    body = [f"{k} = {printer.doprint(e)}" for k, e in constants.items()]
+    body += ["def rhs(time, y, tau=None):",
+             f"    {', '.join(names[s] for s in (*q, *v))}, = y.tolist()"]
     body += [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
     for (i, j), e in zip(upper, reduced):
         body.append(f"    m{i}{j} = {printer.doprint(e)}")
@@ -171,6 +192,39 @@ def _rhs_source(n, M, h, q, v, time, p):
     return "\n".join(body) + "\n"
 
 
+def _hoist_constants(exprs, params):
+    """Replace every largest parameter-only part of `exprs` by a symbol k0, k1, ...
+
+    Returns the new expressions and {name: parameter-only expression}, in order.
+    In ``2*p1*p4*cos(q1) + p3`` the product 2*p1*p4 becomes k0: computed once per
+    parameter set instead of at every call.
+    """
+    constants, names = {}, {}
+
+    def constant(e):
+        if e.is_Number:
+            return e
+        if e not in names:  # a lone parameter too: the code then reads only k's
+            names[e] = sp.Symbol(f"k{len(names)}", real=True)
+            constants[names[e].name] = e
+        return names[e]
+
+    def hoist(e):
+        if e.free_symbols <= params:
+            return constant(e)
+        if e.is_Atom:
+            return e
+        if isinstance(e, (sp.Add, sp.Mul)):
+            pure = [a for a in e.args if a.free_symbols <= params]
+            rest = [hoist(a) for a in e.args if not a.free_symbols <= params]
+            if pure:
+                rest.insert(0, constant(e.func(*pure)) if len(pure) > 1 else constant(pure[0]))
+            return e.func(*rest)
+        return e.func(*[hoist(a) for a in e.args])
+
+    return [hoist(e) for e in exprs], constants
+
+
 # the functions generated code may call, by their plain names
 _MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
 
@@ -196,6 +250,7 @@ class NumericModel:
         self.params = bind_parameters(system, params)
         self._code = system._cached("compiled", lambda: _Compiled(system))
         self._p = tuple(self.params.values())
+        self._k = {name: tuple(b.constants(*self._p)) for name, b in self._code.batch.items()}
         # the right-hand side reads the parameters as globals p0, p1, ...: binding new
         # values runs the compiled definition again, which takes microseconds
         scope = dict(_MATH_NAMES)
@@ -208,6 +263,10 @@ class NumericModel:
         return f"<NumericModel of {self.system.name}: {values}>"
 
     # -- helpers ---------------------------------------------------------------
+    def _eval(self, name, *state):
+        """One generated batch function at the given state arrays, this model's constants."""
+        return self._code.batch[name].function(*state, *self._k[name])
+
     def _states(self, **arrays):
         """Check and broadcast states to a common (samples, n); say if it was a batch."""
         what = self.system.name
@@ -248,31 +307,31 @@ class NumericModel:
             array([[2.]])
         """
         (q,), batch, N = self._states(q=q)
-        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
+        M = self._fill(self._eval("M", *q.T), N, (self.n, self.n))
         return M if batch else M[0]
 
     def coriolis_matrix(self, q, qd):
         """C(q, q̇): (n, n), or (samples, n, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        C = self._fill(self._code.C(*q.T, *qd.T, 0.0, *self._p), N, (self.n, self.n))
+        C = self._fill(self._eval("C", *q.T, *qd.T, 0.0), N, (self.n, self.n))
         return C if batch else C[0]
 
     def gravity_vector(self, q):
         """G(q) = ∂V/∂q: (n,), or (samples, n)."""
         (q,), batch, N = self._states(q=q)
-        G = self._fill(self._code.G(*q.T, *self._p), N, (self.n,))
+        G = self._fill(self._eval("G", *q.T), N, (self.n,))
         return G if batch else G[0]
 
     def generalized_forces(self, q, qd, t=0.0):
         """The non-conservative generalized forces Q(q, q̇, t): (n,), or (samples, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        Q = self._fill(self._code.Q(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
+        Q = self._fill(self._eval("Q", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
         return Q if batch else Q[0]
 
     def bias(self, q, qd, t=0.0):
         """h = C(q, q̇) q̇ + G(q) - Q(q, q̇, t), the torque needed at zero acceleration."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
+        h = self._fill(self._eval("h", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
         return h if batch else h[0]
 
     def inverse_dynamics(self, q, qd, qdd, t=0.0):
@@ -290,7 +349,7 @@ class NumericModel:
         for start in range(0, N, _BLOCK):
             block = slice(start, start + _BLOCK)
             at = time if np.ndim(time) == 0 else time[block]
-            values = self._code.tau(*q[block].T, *qd[block].T, *qdd[block].T, at, *self._p)
+            values = self._eval("tau", *q[block].T, *qd[block].T, *qdd[block].T, at)
             for k, value in enumerate(values):
                 tau[block, k] = value  # a constant entry broadcasts here
         return tau if batch else tau[0]
@@ -307,8 +366,8 @@ class NumericModel:
         if tau is None:
             tau = np.zeros(self.n)
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
-        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
-        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
+        M = self._fill(self._eval("M", *q.T), N, (self.n, self.n))
+        h = self._fill(self._eval("h", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
         qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
         return qdd if batch else qdd[0]
 
@@ -321,7 +380,7 @@ class NumericModel:
             1.0
         """
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        E = self._fill(self._code.E(*q.T, *qd.T, 0.0, *self._p), N, (1,))[:, 0]
+        E = self._fill(self._eval("E", *q.T, *qd.T, 0.0), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
     def ode_rhs(self, tau_fn=None):
