@@ -25,7 +25,9 @@ import sympy as sp
 from sympy.physics.mechanics import dynamicsymbols
 from sympy.physics.vector.printing import vlatex
 
+from . import constraints as _constraints
 from ._validate import check_expression
+from .constraints import ConstraintSet
 
 t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics
 
@@ -67,8 +69,12 @@ class LagrangianSystem:
             ``F0*cos(w*t)``); ``None`` means none. The actuator torque τ is not
             part of Q: it is the input of simulation and the output of inverse
             dynamics.
-        constraints: reserved for holonomic constraints η(q) = 0 (not yet
-            supported: passing any raises ``NotImplementedError``).
+        constraints: ``None``, or a list of constraints, each an expression that
+            vanishes: holonomic η(q) (e.g. ``x**2 + y**2 - l**2``) or Pfaffian
+            a(q)·q̇, linear in the velocities (see ``constraints.ConstraintSet``).
+            The equations of motion then gain the constraint forces Ψᵀλ:
+            M q̈ + C q̇ + G = τ + Q + Ψᵀλ (``constraint_jacobian``,
+            ``multipliers``, ``constraint_forces``, ``constrained_equations``).
         parameters: the constant symbols, as a list of Symbols or a dict
             name -> Symbol; by default every free symbol except t, sorted by
             name.
@@ -116,12 +122,13 @@ class LagrangianSystem:
                     raise ValueError(
                         f"forces[{i}] depends on an acceleration ({f}): a generalized force "
                         "may depend on q, q̇ and t; inertia belongs in the kinetic energy")
-        if constraints is not None:
-            raise NotImplementedError(
-                "constraints are not supported yet: LagrangianSystem takes constraints=None")
-        self.constraints = None
+        # holonomic η(q) = 0 and Pfaffian a(q)·q̇ = 0, checked and differentiated in constraints.py
+        self.constraints = None if constraints is None else \
+            ConstraintSet(self.coordinates, constraints, self.name)
         self._check_potential_is_positional()
         self.parameters = self._collect_parameters(parameters)
+        if self.constraints is not None:
+            self.constraints.check_independent(self.parameters)
         self._cache = {}
         self._structured = mass_matrix is not None
         for key, given, shape in (("M", mass_matrix, (n, n)), ("G", gravity_vector, (n, 1))):
@@ -161,6 +168,8 @@ class LagrangianSystem:
 
     def _collect_parameters(self, parameters):
         exprs = [self.kinetic, self.potential, *self.forces]
+        if self.constraints is not None:  # e.g. the rod length l appears only in the constraint
+            exprs += self.constraints.expressions
         found = set().union(*(e.free_symbols for e in exprs)) - {t}
         names = sorted(s.name for s in found)
         twins = sorted({n for n in names if names.count(n) > 1})
@@ -303,6 +312,28 @@ class LagrangianSystem:
     def energy(self):
         """The total mechanical energy T + V."""
         return self.kinetic + self.potential
+
+    # -- constraints (the algebra lives in constraints.py) ------------------------
+    @property
+    def constraint_jacobian(self):
+        """Ψ(q), shape (m, n): ∂η/∂q for holonomic rows, a(q) for Pfaffian ones."""
+        return _constraints._require(self).jacobian
+
+    @property
+    def multipliers(self):
+        """λ in closed form with no actuator (τ = 0), shape (m, 1); see constraints.multipliers
+        for a given τ."""
+        return self._cached("lambda", lambda: _constraints.multipliers(self))
+
+    @property
+    def constraint_forces(self):
+        """Ψᵀ λ with τ = 0, shape (n, 1): the generalized force the constraints exert."""
+        return self._cached("PsiT_lambda", lambda: _constraints.constraint_forces(self))
+
+    @property
+    def constrained_equations(self):
+        """M q̈ + C q̇ + G - Q - Ψᵀ λ with symbols λ_j, one row per coordinate (= τ_i)."""
+        return self._cached("eom_lambda", lambda: _constraints.constrained_equations(self))
 
     def derivation(self):
         """The Euler-Lagrange steps, for display: ∂L/∂q̇, d/dt ∂L/∂q̇, ∂L/∂q, the result.

@@ -15,7 +15,8 @@ import sympy as sp
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
 
-__all__ = ["spring_mass", "pendulum", "planar_arm"]
+__all__ = ["spring_mass", "pendulum", "planar_arm", "cartesian_pendulum", "four_bar_linkage",
+           "knife_edge"]
 
 
 def _flag(value, name):
@@ -165,3 +166,90 @@ def planar_arm(n=2):
     name = "the planar 1-link arm" if n == 1 else f"the planar {n}-link arm"
     return LagrangianSystem(th, T, V, parameters=params, name=name,
                             mass_matrix=M, gravity_vector=G)
+
+
+# -- constrained systems (lecture 5) ---------------------------------------------------
+
+
+def cartesian_pendulum():
+    """The point-mass pendulum in Cartesian coordinates x, y with the rod as a constraint.
+
+    The bob (mass m) moves in the vertical plane, pivot at the origin, y up,
+    gravity g along -y; the massless rod of length l is the holonomic
+    constraint x² + y² - l² = 0. The potential energy is zero at the bottom,
+    V = m g (y + l), as for ``pendulum()``; x = l sin θ, y = -l cos θ relate the two.
+
+    Example:
+        >>> import robodyn as rd
+        >>> rd.models.cartesian_pendulum().constraints.expressions
+        [-l**2 + x(t)**2 + y(t)**2]
+    """
+    x, y = dynamicsymbols("x y")
+    m, l, g = sp.symbols("m l g", positive=True)
+    T = m * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2
+    V = m * g * (y + l)
+    return LagrangianSystem([x, y], T, V, constraints=[x ** 2 + y ** 2 - l ** 2],
+                            parameters=[m, l, g], name="the Cartesian pendulum")
+
+
+def four_bar_linkage():
+    """A planar four-bar linkage: three moving links closed into a loop by the ground.
+
+    The ground link joins the pivots O = (0, 0) and B = (l0, 0). The crank (link
+    1, length l1) turns about O, the coupler (link 2, l2) joins the crank's end A
+    to the rocker's end, and the rocker (link 3, l3) turns about B. The
+    coordinates are the absolute angles θ1, θ2, θ3 of the three links from the
+    +x axis; closing the loop, A + l2 e(θ2) = B + l3 e(θ3), gives two holonomic
+    constraints, so one degree of freedom is left (θ1 can be the actuated one,
+    θ2 and θ3 the passive ones). Each link is a uniform rod of mass m_i
+    (inertia m_i l_i²/12 about its middle); gravity g acts along -y.
+
+    Example:
+        >>> import robodyn as rd
+        >>> fb = rd.models.four_bar_linkage()
+        >>> fb.constraint_jacobian.shape
+        (2, 3)
+    """
+    th = dynamicsymbols("theta1:4")
+    l0, l1, l2, l3 = sp.symbols("l0:4", positive=True)
+    m = sp.symbols("m1:4", positive=True)
+    g = sp.Symbol("g", positive=True)
+    c = [sp.cos(a) for a in th]
+    s = [sp.sin(a) for a in th]
+    # closed forms (angle differences kept whole) from the link centre velocities:
+    # crank ½(m1 l1²/3) θ̇1², rocker ½(m3 l3²/3) θ̇3², coupler centre A + (l2/2) e(θ2)
+    M = sp.Matrix([
+        [(m[0] / 3 + m[1]) * l1 ** 2, m[1] * l1 * l2 * sp.cos(th[0] - th[1]) / 2, 0],
+        [m[1] * l1 * l2 * sp.cos(th[0] - th[1]) / 2, m[1] * l2 ** 2 / 3, 0],
+        [0, 0, m[2] * l3 ** 2 / 3]])
+    V = g * ((m[0] / 2 + m[1]) * l1 * s[0] + m[1] * l2 / 2 * s[1] + m[2] * l3 / 2 * s[2])
+    G = sp.Matrix([V.diff(a) for a in th])
+    qd = sp.Matrix([a.diff(t) for a in th])
+    T = (qd.T * M * qd)[0] / 2
+    loop = [l1 * c[0] + l2 * c[1] - l0 - l3 * c[2],
+            l1 * s[0] + l2 * s[1] - l3 * s[2]]
+    return LagrangianSystem(list(th), T, V, constraints=loop,
+                            parameters=[l0, l1, l2, l3, *m, g], name="the four-bar linkage",
+                            mass_matrix=M, gravity_vector=G)
+
+
+def knife_edge():
+    """A knife edge (a skate) on a horizontal plane: a nonholonomic system.
+
+    The contact point is at (x, y), the blade points along the angle φ from the
+    +x axis; mass m, inertia I about the vertical axis through the contact
+    point, no gravity in the plane. The blade can roll forward and turn but not
+    slide sideways: the Pfaffian constraint -sin φ ẋ + cos φ ẏ = 0, which no
+    function η(x, y, φ) integrates.
+
+    Example:
+        >>> import robodyn as rd
+        >>> rd.models.knife_edge().constraints.kinds
+        ['pfaffian']
+    """
+    x, y, phi = dynamicsymbols("x y phi")
+    m, inertia = sp.symbols("m I", positive=True)
+    T = m * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2 + inertia * phi.diff(t) ** 2 / 2
+    sideways = -sp.sin(phi) * x.diff(t) + sp.cos(phi) * y.diff(t)
+    return LagrangianSystem([x, y, phi], T, sp.S.Zero, constraints=[sideways],
+                            parameters=[m, inertia], name="the knife edge")

@@ -21,7 +21,7 @@ import sympy as sp
 from ._validate import check_real, check_state
 from .lagrange import t
 
-__all__ = ["NumericModel", "bind_parameters"]
+__all__ = ["NumericModel", "NumericConstraints", "bind_parameters"]
 
 
 def bind_parameters(system, params):
@@ -236,6 +236,22 @@ class NumericModel:
         E = self._fill(self._E(*q.T, *qd.T, 0.0), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
+    @property
+    def constraints(self):
+        """The numeric constraint functions (a NumericConstraints), or None if unconstrained.
+
+        Example:
+            >>> import robodyn as rd
+            >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 9.81})
+            >>> num.constraints.residual([0.6, -0.8])
+            array([0.])
+        """
+        if self.system.constraints is None:
+            return None
+        if getattr(self, "_numeric_constraints", None) is None:
+            self._numeric_constraints = NumericConstraints(self)
+        return self._numeric_constraints
+
     def ode_rhs(self, tau_fn=None):
         """The first-order right-hand side f(t, y), y = (q, q̇), for scipy's solve_ivp.
 
@@ -265,3 +281,234 @@ class NumericModel:
             return args[n:] + acc
 
         return rhs
+
+
+class NumericConstraints:
+    """Numeric Ψ(q), Ψ̇ q̇, η(q), the multipliers and the constrained accelerations.
+
+    Made by ``NumericModel.constraints``. Like NumericModel, every method takes
+    one state or a batch with a leading sample axis. Baumgarte's stabilization
+    replaces the acceleration constraint Ψ q̈ + Ψ̇ q̇ = 0 by
+
+        η̈ + 2 α η̇ + β² η = 0   (holonomic rows, η̇ = Ψ q̇),
+        ċ + 2 α c = 0          (Pfaffian rows, c = Ψ q̇),
+
+    so that a drift away from the constraints decays at the rates α, β (1/s)
+    instead of growing; α = β = 0 is the plain acceleration constraint.
+
+    Example:
+        >>> import robodyn as rd
+        >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 10})
+        >>> qdd, lam = num.constraints.accelerations([0.0, -1.0], [0.0, 0.0])
+        >>> qdd.round(12).tolist(), lam.round(12).tolist()   # hanging at rest: λ = -m g/(2 l)
+        ([0.0, 0.0], [-5.0])
+    """
+
+    def __init__(self, model):
+        self.model = model
+        system = model.system
+        cs = system.constraints
+        self.m, self.n = cs.m, model.n
+        self.kinds = list(cs.kinds)
+        self._holonomic_rows = np.array([k == "holonomic" for k in cs.kinds])
+        values = {system.parameters[k]: sp.Float(v) for k, v in model.params.items()}
+        to_qd = dict(zip(system.velocities, model._qd, strict=True))
+        to_q = dict(zip(system.coordinates, model._q, strict=True))
+
+        def plain(expr):
+            return sp.sympify(expr).xreplace(to_qd).xreplace(to_q).xreplace(values)
+
+        # η for holonomic rows; Pfaffian rows have no position-level residual (0)
+        eta = [plain(e) if k == "holonomic" else sp.S.Zero
+               for e, k in zip(cs.expressions, cs.kinds, strict=True)]
+        J = [plain(e) for e in cs.jacobian]
+        R = [plain(e) for e in cs.rate_term]
+        args_q, args_s = list(model._q), [*model._q, *model._qd]
+        self._eta = sp.lambdify(args_q, eta, modules="numpy", cse=True)
+        self._J = sp.lambdify(args_q, J, modules="numpy", cse=True)
+        self._R = sp.lambdify(args_s, R, modules="numpy", cse=True)
+        self._eta_math = sp.lambdify(args_q, eta, modules="math", cse=True)
+        self._J_math = sp.lambdify(args_q, J, modules="math", cse=True)
+        self._R_math = sp.lambdify(args_s, R, modules="math", cse=True)
+
+    def __repr__(self):
+        return f"<NumericConstraints of {self.model.system.name}: {self.m} constraints>"
+
+    # -- the constraint functions ------------------------------------------------------
+    def residual(self, q):
+        """η(q) for each constraint (0 for Pfaffian ones): (m,), or (samples, m)."""
+        (q,), batch, N = self.model._states(q=q)
+        out = NumericModel._fill(self._eta(*q.T), N, (self.m,))
+        return out if batch else out[0]
+
+    def jacobian(self, q):
+        """Ψ(q): (m, n), or (samples, m, n)."""
+        (q,), batch, N = self.model._states(q=q)
+        out = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
+        return out if batch else out[0]
+
+    def rate_term(self, q, qd):
+        """Ψ̇(q, q̇) q̇: (m,), or (samples, m)."""
+        (q, qd), batch, N = self.model._states(q=q, qd=qd)
+        out = NumericModel._fill(self._R(*q.T, *qd.T), N, (self.m,))
+        return out if batch else out[0]
+
+    def velocity_residual(self, q, qd):
+        """Ψ(q) q̇, zero along an admissible motion: (m,), or (samples, m)."""
+        (q, qd), batch, N = self.model._states(q=q, qd=qd)
+        J = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
+        out = np.einsum("sij,sj->si", J, qd)
+        return out if batch else out[0]
+
+    # -- dynamics ------------------------------------------------------------------------
+    def accelerations(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """The constrained accelerations q̈ and the multipliers λ.
+
+        λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ f + Ψ̇ q̇ + 2α Ψ q̇ + β² η), f = τ + Q - C q̇ - G,
+        and q̈ = M⁻¹ (f + Ψᵀ λ). Returns (q̈, λ): shapes (n,) and (m,), or with a
+        leading sample axis.
+        """
+        model = self.model
+        if tau is None:
+            tau = np.zeros(self.n)
+        alpha, beta = _check_baumgarte(baumgarte)
+        (q, qd, tau), batch, N = model._states(q=q, qd=qd, tau=tau)
+        M = NumericModel._fill(model._M(*q.T), N, (self.n, self.n))
+        h = NumericModel._fill(model._h(*q.T, *qd.T, model._time(t, N)), N, (self.n,))
+        J = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
+        gamma = NumericModel._fill(self._R(*q.T, *qd.T), N, (self.m,))
+        eta = NumericModel._fill(self._eta(*q.T), N, (self.m,))
+        target = -gamma - 2 * alpha * np.einsum("sij,sj->si", J, qd) - beta ** 2 * eta
+        qdd, lam = _solve_constrained(M, tau - h, J, target)
+        return (qdd, lam) if batch else (qdd[0], lam[0])
+
+    def multipliers(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """λ in closed form at the given states: (m,), or (samples, m)."""
+        return self.accelerations(q, qd, tau, t, baumgarte)[1]
+
+    def constraint_forces(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """Ψᵀ λ, the generalized constraint force: (n,), or (samples, n)."""
+        lam = self.multipliers(q, qd, tau, t, baumgarte)
+        J = self.jacobian(q)
+        return np.einsum("...ij,...i->...j", J, lam)
+
+    def ode_rhs(self, tau_fn=None, baumgarte=(0.0, 0.0)):
+        """f(t, y), y = (q, q̇), of the constrained motion with Baumgarte's stabilization."""
+        n, m = self.n, self.m
+        alpha, beta = _check_baumgarte(baumgarte)
+        Mf, hf = self.model._M_math, self.model._h_math
+        Jf, Rf, Ef = self._J_math, self._R_math, self._eta_math
+        zeros = np.zeros(n)
+
+        def rhs(time, y):
+            args = y.tolist()
+            qd = y[n:]
+            tau = zeros if tau_fn is None else tau_fn(time, y[:n], qd)
+            f = tau - np.array(hf(*args, time), dtype=float)
+            M = np.array(Mf(*args[:n]), dtype=float).reshape(1, n, n)
+            J = np.array(Jf(*args[:n]), dtype=float).reshape(1, m, n)
+            target = -np.array(Rf(*args), dtype=float) - 2 * alpha * (J[0] @ qd) \
+                - beta ** 2 * np.array(Ef(*args[:n]), dtype=float)
+            qdd, _ = _solve_constrained(M, f[None], J, target[None])
+            return np.concatenate([qd, qdd[0]])
+
+        return rhs
+
+    def project(self, q, qd=None, keep=(), tol=1e-13, max_iter=50):
+        """The nearest state on the constraints: η(q) = 0 and Ψ(q) q̇ = 0.
+
+        Newton's method with minimum-norm steps moves q onto the holonomic
+        constraints; then q̇ is replaced by its nearest admissible velocity.
+        The coordinates listed in `keep` (indices) are held at their given
+        values (and their velocities too), e.g. the crank angle of a linkage.
+        Returns q, or (q, q̇) when qd is given. A state that cannot be brought
+        onto the constraints is a ValueError.
+
+        Example:
+            >>> import robodyn as rd
+            >>> fb = rd.models.four_bar_linkage().numeric(
+            ...     {'l0': 1, 'l1': 0.35, 'l2': 1, 'l3': 0.8, 'm1': 1, 'm2': 1, 'm3': 1, 'g': 9.81})
+            >>> q = fb.constraints.project([1.0, 0.5, 1.5], keep=[0])
+            >>> bool(abs(fb.constraints.residual(q)).max() < 1e-12), float(q[0])
+            (True, 1.0)
+        """
+        name = self.model.system.name
+        q = check_state(q, "q", self.n, name).astype(float).copy()
+        if q.ndim != 1:
+            raise ValueError("project takes a single state q, one number per coordinate")
+        keep = _check_keep(keep, self.n)
+        free = np.array([i for i in range(self.n) if i not in keep])
+        hol = self._holonomic_rows
+        scale = 1.0 + np.max(np.abs(q))
+        for _ in range(max_iter):
+            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+            if eta.size == 0 or np.max(np.abs(eta)) <= tol * scale ** 2:
+                break
+            J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)[hol][:, free]
+            step = np.linalg.lstsq(J, eta, rcond=None)[0]
+            q[free] -= step
+            if not np.all(np.isfinite(q)):
+                break
+        else:
+            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+        if eta.size and not (np.all(np.isfinite(q)) and np.max(np.abs(eta)) <= 1e-9 * scale ** 2):
+            raise ValueError(f"q could not be brought onto the constraints of {name} "
+                             f"(residual {np.max(np.abs(eta)):.3g} after {max_iter} Newton "
+                             "steps): is the configuration reachable, are the constraints "
+                             "consistent?")
+        if qd is None:
+            return q
+        qd = check_state(qd, "qd", self.n, name).astype(float).copy()
+        if qd.ndim != 1:
+            raise ValueError("project takes a single velocity qd, one number per coordinate")
+        J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)
+        c = J @ qd
+        qd[free] -= np.linalg.lstsq(J[:, free], c, rcond=None)[0]
+        left = np.max(np.abs(J @ qd)) if self.m else 0.0
+        if left > 1e-9 * (1.0 + np.max(np.abs(qd))) * (1.0 + np.max(np.abs(J))):
+            raise ValueError(f"qd could not be made admissible for {name} with the "
+                             f"coordinates {sorted(keep)} kept (Ψ q̇ = {left:.3g} is left): "
+                             "keep fewer velocities fixed")
+        return q, qd
+
+
+def _check_baumgarte(baumgarte):
+    """(α, β) as two non-negative floats."""
+    try:
+        alpha, beta = baumgarte
+    except (TypeError, ValueError):
+        raise ValueError(f"baumgarte must be a pair (alpha, beta) of rates in 1/s, "
+                         f"got {baumgarte!r}") from None
+    alpha, beta = check_real(alpha, "baumgarte[0]"), check_real(beta, "baumgarte[1]")
+    if alpha < 0 or beta < 0:
+        raise ValueError(f"baumgarte rates must not be negative, got ({alpha:g}, {beta:g})")
+    return alpha, beta
+
+
+def _check_keep(keep, n):
+    if isinstance(keep, (int, np.integer)) and not isinstance(keep, bool):
+        keep = [keep]
+    try:
+        keep = [int(k) for k in keep]
+    except (TypeError, ValueError):
+        raise TypeError(f"keep must be a list of coordinate indices, got {keep!r}") from None
+    for k in keep:
+        if not 0 <= k < n:
+            raise ValueError(f"keep holds the index {k}, but there are {n} coordinates")
+    return set(keep)
+
+
+def _solve_constrained(M, f, J, target):
+    """q̈ and λ from M q̈ = f + Jᵀ λ and J q̈ = target, batched over the first axis.
+
+    With X = M⁻¹ Jᵀ and u = M⁻¹ f: J (u + X λ) = target, so
+    λ = (J X)⁻¹ (target - J u), which is the closed form of the lecture.
+    """
+    m = J.shape[1]
+    JT = np.swapaxes(J, 1, 2)
+    X = np.linalg.solve(M, np.concatenate([JT, f[..., None]], axis=2))
+    MinvJT, u = X[..., :m], X[..., m]
+    A = J @ MinvJT
+    lam = np.linalg.solve(A, (target - np.einsum("sij,sj->si", J, u))[..., None])[..., 0]
+    qdd = u + np.einsum("sij,sj->si", MinvJT, lam)
+    return qdd, lam

@@ -10,16 +10,18 @@ Example:
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ._validate import check_real, check_state
+from .constraints import ConstraintWarning
 from .lagrange import LagrangianSystem
-from .numeric import NumericModel
+from .numeric import NumericModel, _check_baumgarte
 
-__all__ = ["Trajectory", "simulate"]
+__all__ = ["Trajectory", "simulate", "ConstraintWarning", "DEFAULT_BAUMGARTE"]
 
 
 @dataclass
@@ -84,8 +86,13 @@ def _checked_tau(tau_fn, n, t0, q0, qd0):
     return wrapped
 
 
+DEFAULT_BAUMGARTE = (10.0, 10.0)
+"""Baumgarte's rates (α, β) in 1/s for constrained simulation: a constraint error decays
+like e^(-10 t), fast against the swing of a pendulum yet not stiff for the integrator."""
+
+
 def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
-             rtol=1e-10, atol=1e-12, method="DOP853", max_step=np.inf):
+             rtol=1e-10, atol=1e-12, method="DOP853", max_step=np.inf, *, baumgarte=None):
     """Integrate the equations of motion from (q0, qd0) over t_span.
 
     Args:
@@ -100,6 +107,19 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
             unit of time, at least 201.
         rtol, atol, method, max_step: passed to scipy's solve_ivp; the
             defaults are accurate (DOP853, 1e-10, 1e-12).
+        baumgarte: constrained systems only: the rates (α, β) in 1/s of
+            Baumgarte's stabilization η̈ + 2α η̇ + β² η = 0 (Pfaffian rows:
+            ċ + 2α c = 0, c = Ψ q̇); None means DEFAULT_BAUMGARTE = (10, 10),
+            (0, 0) the bare acceleration constraint Ψ q̈ + Ψ̇ q̇ = 0, whose
+            round-off drift is never corrected.
+
+    A constrained system (made with ``constraints=[...]``) is integrated with
+    all its coordinates, the multipliers solved from the acceleration-level
+    constraint at every step; the Trajectory then carries `multipliers` λ
+    (samples, m) and `constraint_forces` Ψᵀλ (samples, n). An initial state a
+    little off the constraints (a correction up to 1e-3 of its size) is
+    projected onto them with a ConstraintWarning; one further off is a
+    ValueError.
 
     Returns:
         a Trajectory.
@@ -148,6 +168,13 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     if tau_fn is not None:
         tau_fn = _checked_tau(tau_fn, n, t0, q0, qd0)
 
+    if model.system.constraints is not None:
+        return _simulate_constrained(model, q0, qd0, (t0, t1), t_eval, tau_fn, baumgarte,
+                                     dict(method=method, rtol=rtol, atol=atol,
+                                          max_step=max_step))
+    if baumgarte is not None:
+        raise ValueError(f"baumgarte applies to constrained systems only; {name} has no "
+                         "constraints")
     sol = solve_ivp(model.ode_rhs(tau_fn), (t0, t1), np.concatenate([q0, qd0]),
                     method=method, t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
     if not sol.success:
@@ -162,3 +189,74 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     qdd = model.forward_dynamics(q, qd, applied, t=time)
     return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
+
+
+def _admissible_start(nc, q0, qd0, name):
+    """(q0, qd0) projected onto the constraints: silently if round-off close, with a
+    ConstraintWarning if a little off, a ValueError if far off or at a singular point."""
+    try:
+        q, qd = nc.project(q0, qd0)
+    except ValueError as exc:
+        raise ValueError(f"q0 = {q0.tolist()} cannot be brought onto the constraints of "
+                         f"{name}: {exc}") from None
+    for label, given, fixed, what in [
+            ("q0", q0, q, f"η(q0) = {np.round(nc.residual(q0), 6).tolist()}"),
+            ("qd0", qd0, qd, f"Ψ(q0) qd0 = {np.round(nc.velocity_residual(q, qd0), 6).tolist()}")]:
+        moved = np.max(np.abs(fixed - given))
+        size = 1.0 + np.max(np.abs(given))
+        if moved > 1e-3 * size:
+            raise ValueError(
+                f"{label} = {given.tolist()} violates the constraints of {name} ({what}, "
+                f"should be 0); the nearest admissible {label} is "
+                f"{np.round(fixed, 6).tolist()}")
+        if moved > 1e-10 * size:
+            warnings.warn(
+                f"{label} = {given.tolist()} is slightly off the constraints of {name} "
+                f"({what}); it was projected onto them: {label} = "
+                f"{np.round(fixed, 9).tolist()}", ConstraintWarning, stacklevel=3)
+    J = nc.jacobian(q)
+    rank = np.linalg.matrix_rank(J, tol=1e-9 * max(np.max(np.abs(J)), 1e-300))
+    if rank < nc.m:
+        raise ValueError(
+            f"at q0 = {np.round(q, 6).tolist()} the constraints of {name} are not independent "
+            f"(the constraint Jacobian has rank {rank} < {nc.m}): a singular configuration, "
+            "where the multipliers are not determined; start elsewhere")
+    return q, qd
+
+
+def _simulate_constrained(model, q0, qd0, t_span, t_eval, tau_fn, baumgarte, options):
+    """The constrained path of simulate: index reduction plus Baumgarte's stabilization."""
+    name, n = model.system.name, model.n
+    nc = model.constraints
+    if baumgarte is None:
+        baumgarte = DEFAULT_BAUMGARTE
+    _check_baumgarte(baumgarte)
+    q0, qd0 = _admissible_start(nc, q0, qd0, name)
+    rhs = nc.ode_rhs(tau_fn, baumgarte)
+    reached = [t_span[0]]
+
+    def guarded(time, y):
+        reached[0] = time
+        return rhs(time, y)
+
+    try:
+        sol = solve_ivp(guarded, t_span, np.concatenate([q0, qd0]), t_eval=t_eval, **options)
+    except np.linalg.LinAlgError:
+        raise RuntimeError(f"the constraints of {name} became dependent near t = "
+                           f"{reached[0]:g} (a singular configuration: the multipliers are "
+                           "not determined there)") from None
+    if not sol.success:
+        raise RuntimeError(f"the integration of {name} stopped at t = {sol.t[-1]:g}: "
+                           f"{sol.message}")
+    q, qd, time = sol.y[:n].T.copy(), sol.y[n:].T.copy(), sol.t
+    if tau_fn is None:
+        applied = np.zeros_like(q)
+    else:
+        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd, strict=True)])
+    # the multipliers the integration used (with the stabilization terms), so that
+    # M q̈ + C q̇ + G = τ + Q + Ψᵀλ holds exactly at every sample
+    qdd, lam = nc.accelerations(q, qd, applied, t=time, baumgarte=baumgarte)
+    forces = np.einsum("sij,si->sj", nc.jacobian(q), lam)
+    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
+                      coordinates=[str(c.func) for c in model.system.coordinates],
+                      model=model, multipliers=lam, constraint_forces=forces)

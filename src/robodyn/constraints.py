@@ -1,0 +1,303 @@
+"""Constraints on the coordinates: holonomic η(q) = 0 and Pfaffian Ψ(q) q̇ = 0.
+
+A system described by more coordinates than it has degrees of freedom (a
+pendulum in x and y, a closed linkage described by all its joint angles) moves
+under m constraints. Lagrange's method keeps every coordinate and adds one
+unknown force per constraint, the multiplier λ_j:
+
+    M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + Q + Ψᵀ λ,
+
+where Ψ is the m × n constraint Jacobian: row j is ∂η_j/∂q for a holonomic
+constraint and the coefficient row a_j(q) for a Pfaffian one a_j(q) · q̇ = 0.
+Every admissible motion has Ψ q̇ = 0; differentiating once more gives
+Ψ q̈ + Ψ̇ q̇ = 0, and with q̈ from the equation above the multipliers follow in
+closed form,
+
+    λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G) + Ψ̇ q̇).
+
+Ψᵀ λ is the generalized force the constraints exert. Its power is
+(Ψᵀ λ) · q̇ = λ · (Ψ q̇) = 0: ideal constraints do no work.
+
+Example:
+    >>> import robodyn as rd
+    >>> pend = rd.models.cartesian_pendulum()
+    >>> pend.constraint_jacobian
+    Matrix([[2*x(t), 2*y(t)]])
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+from sympy.physics.mechanics import dynamicsymbols
+
+from ._validate import check_expression
+
+t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics (and lagrange.py)
+
+__all__ = ["ConstraintSet", "ConstraintWarning", "multipliers", "constraint_forces",
+           "constrained_equations"]
+
+
+class ConstraintWarning(UserWarning):
+    """An initial state slightly off the constraints was projected onto them."""
+
+
+def _as_expression(value, label):
+    """A constraint as an expression that must vanish; an equation a = b becomes a - b."""
+    if isinstance(value, sp.Equality):
+        value = value.lhs - value.rhs
+    return check_expression(value, label)
+
+
+class ConstraintSet:
+    """The constraints of a system, checked, with their Jacobian Ψ and the term Ψ̇ q̇.
+
+    Made by ``LagrangianSystem(..., constraints=[...])``; each entry is either
+
+    * a holonomic constraint η(q) (an expression in the coordinates and
+      parameters, meaning η(q) = 0), or
+    * a Pfaffian velocity constraint a(q) · q̇ (linear and homogeneous in the
+      velocities, meaning a(q) · q̇ = 0), e.g. a knife edge that cannot slide
+      sideways, ``-sin(phi)*x.diff(t) + cos(phi)*y.diff(t)``.
+
+    An equation ``sp.Eq(a, b)`` is read as a - b. Constraints may not depend on
+    time explicitly, nor on accelerations.
+
+    Attributes:
+        expressions: the constraints as given (expressions that vanish).
+        kinds: "holonomic" or "pfaffian", one per constraint.
+        jacobian: Ψ(q), shape (m, n).
+        rate_term: Ψ̇ q̇, shape (m, 1), the part of the acceleration constraint
+            Ψ q̈ + Ψ̇ q̇ = 0 that does not involve q̈.
+        multiplier_symbols: the symbols λ_1 … λ_m.
+
+    Example:
+        >>> import sympy as sp, robodyn as rd
+        >>> x, y = rd.dynamicsymbols('x y'); l = sp.Symbol('l', positive=True)
+        >>> cs = ConstraintSet([x, y], [x**2 + y**2 - l**2])
+        >>> cs.kinds, cs.rate_term
+        (['holonomic'], Matrix([[2*Derivative(x(t), t)**2 + 2*Derivative(y(t), t)**2]]))
+    """
+
+    def __init__(self, coordinates, constraints, name="the system"):
+        self.coordinates = list(coordinates)
+        self.velocities = [q.diff(t) for q in self.coordinates]
+        self.name = name
+        n = len(self.coordinates)
+        if isinstance(constraints, (sp.Expr, sp.Equality)):
+            constraints = [constraints]
+        if isinstance(constraints, sp.MatrixBase):
+            constraints = list(constraints)
+        if not isinstance(constraints, (list, tuple)):
+            raise TypeError(
+                "constraints must be a list of expressions that vanish, such as "
+                f"[x**2 + y**2 - l**2], got {type(constraints).__name__}")
+        if len(constraints) == 0:
+            raise ValueError("constraints is an empty list: pass None for an unconstrained "
+                             "system, or at least one constraint")
+        if len(constraints) >= n:
+            raise ValueError(
+                f"constraints has {len(constraints)} entries but {name} has {n} coordinates: "
+                "with as many constraints as coordinates nothing is left to move")
+        self.expressions, self.kinds, rows = [], [], []
+        for i, c in enumerate(constraints):
+            label = f"constraints[{i}]"
+            expr = _as_expression(c, label)
+            kind, row = self._classify(expr, label)
+            self.expressions.append(expr)
+            self.kinds.append(kind)
+            rows.append(row)
+        self.jacobian = sp.Matrix(rows)
+        self.multiplier_symbols = list(sp.symbols(f"lambda1:{self.m + 1}", real=True))
+        self._rate = None
+
+    @property
+    def m(self):
+        """The number of constraints."""
+        return len(self.expressions)
+
+    @property
+    def holonomic(self):
+        """The holonomic constraints η(q), in order (Pfaffian ones left out)."""
+        return [e for e, k in zip(self.expressions, self.kinds, strict=True) if k == "holonomic"]
+
+    def _classify(self, expr, label):
+        """'holonomic' or 'pfaffian', and the row of Ψ; a clear error for anything else."""
+        q, v = self.coordinates, self.velocities
+        names = ", ".join(str(c.func) for c in q)
+        others = {f for f in expr.atoms(AppliedUndef) if f not in q}
+        if others:
+            raise ValueError(
+                f"{label} = {expr} involves {sorted(map(str, others))[0]}, which is not one "
+                f"of the coordinates ({names}) of {self.name}")
+        derivatives = expr.atoms(sp.Derivative)
+        if any(d not in v for d in derivatives):
+            bad = sorted((d for d in derivatives if d not in v), key=str)[0]
+            raise ValueError(
+                f"{label} contains {bad}: a constraint may involve the coordinates (holonomic, "
+                "η(q) = 0) or their first derivatives linearly (Pfaffian, Ψ(q) q̇ = 0), "
+                "not accelerations")
+        plain = expr.xreplace({d: sp.Dummy() for d in v}).xreplace(
+            {c: sp.Dummy() for c in q})
+        if t in plain.free_symbols:
+            raise ValueError(
+                f"{label} = {expr} depends on time t explicitly; only constraints that "
+                "do not change with time (scleronomic) are supported")
+        if not any(expr.has(c) for c in q):
+            raise ValueError(
+                f"{label} = {expr} does not involve the coordinates ({names}) of {self.name}: "
+                "a constraint must restrict how they can move (is a parameter equation "
+                "in the list by mistake?)")
+        if not derivatives:
+            return "holonomic", [expr.diff(c) for c in q]
+        coeffs = [expr.diff(d) for d in v]
+        if any(a.has(d) for a in coeffs for d in v):
+            raise ValueError(
+                f"{label} = {expr} is not linear in the velocities: a velocity constraint "
+                "must have the Pfaffian form a(q) · q̇ = 0")
+        rest = sp.expand(expr - sum(a * d for a, d in zip(coeffs, v, strict=True)))
+        if rest != 0:
+            raise ValueError(
+                f"{label} = {expr} has a term without velocities ({rest}): a velocity "
+                "constraint must have the Pfaffian form a(q) · q̇ = 0, with every term "
+                "proportional to a velocity")
+        return "pfaffian", coeffs
+
+    @property
+    def rate_term(self):
+        """Ψ̇ q̇, shape (m, 1): the acceleration constraint is Ψ q̈ + Ψ̇ q̇ = 0."""
+        if self._rate is None:
+            qd = sp.Matrix(self.velocities)
+            self._rate = sp.Matrix([sp.expand(sum(self.jacobian[j, k].diff(t) * qd[k]
+                                                  for k in range(len(qd))))
+                                    for j in range(self.m)])
+        return self._rate
+
+    @property
+    def velocity_constraint(self):
+        """Ψ q̇, shape (m, 1), which vanishes along every admissible motion."""
+        return self.jacobian * sp.Matrix(self.velocities)
+
+    def check_independent(self, parameters, seed=0):
+        """Raise a ValueError if the constraints are redundant or inconsistent.
+
+        Ψ is evaluated at a few random configurations (positive parameters); if
+        its rank is below m there, one constraint is a consequence of the others
+        (redundant) or contradicts them (inconsistent): either way the
+        multipliers are not determined.
+        """
+        import numpy as np
+
+        rng = np.random.default_rng(seed)
+        symbols = list(parameters.values())
+        f = sp.lambdify([*self.coordinates, *symbols], list(self.jacobian), modules="numpy")
+        n = len(self.coordinates)
+        for _ in range(5):
+            point = [*rng.uniform(-1.5, 1.5, n), *rng.uniform(0.5, 2.0, len(symbols))]
+            with np.errstate(all="ignore"):
+                try:
+                    J = np.array([complex(v) for v in f(*point)]).reshape(self.m, n)
+                except (ZeroDivisionError, ValueError, TypeError):
+                    continue
+            if not np.all(np.isfinite(J)) or np.max(np.abs(J.imag)) > 0:
+                continue
+            J = J.real
+            scale = max(np.max(np.abs(J)), 1e-300)
+            if np.linalg.matrix_rank(J, tol=1e-9 * scale) == self.m:
+                return
+            for j in range(1, self.m + 1):  # the first row that adds nothing new
+                if np.linalg.matrix_rank(J[:j], tol=1e-9 * scale) < j:
+                    break
+            if np.max(np.abs(J[j - 1])) <= 1e-12 * scale:
+                why = f"its Jacobian row ∂/∂q is zero ({self.expressions[j - 1]})"
+            else:
+                why = "its Jacobian row is a combination of the rows before it"
+            raise ValueError(
+                f"the constraints of {self.name} are redundant or inconsistent: "
+                f"constraints[{j - 1}] adds no independent condition ({why}). Remove it, "
+                "or fix it if it contradicts the others")
+        # no admissible random point evaluated cleanly: nothing to conclude
+
+    def __repr__(self):
+        body = ", ".join(f"{e} = 0" if k == "holonomic" else f"{e} = 0 (Pfaffian)"
+                         for e, k in zip(self.expressions, self.kinds, strict=True))
+        return f"<ConstraintSet of {self.name}: {body}>"
+
+
+def _require(system):
+    cs = getattr(system, "constraints", None)
+    if cs is None:
+        raise ValueError(f"{system.name} has no constraints: make it with "
+                         "LagrangianSystem(..., constraints=[...])")
+    return cs
+
+
+def _tau_vector(tau, n):
+    if tau is None:
+        return sp.zeros(n, 1)
+    tau = sp.Matrix(tau) if isinstance(tau, (list, tuple, sp.MatrixBase)) else None
+    if tau is None or tau.shape != (n, 1):
+        raise ValueError(f"tau must be a list or column Matrix of {n} expressions, one per "
+                         "coordinate")
+    return tau
+
+
+def multipliers(system, tau=None, simplify=True):
+    """λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G) + Ψ̇ q̇), a Matrix of shape (m, 1).
+
+    `tau` is the actuator force, a list of n expressions (None: none). The size
+    of λ depends on how the constraints are scaled (2η instead of η halves λ);
+    the constraint force Ψᵀ λ does not.
+
+    Example:
+        >>> import robodyn as rd
+        >>> lam = multipliers(rd.models.cartesian_pendulum())
+        >>> lam.shape
+        (1, 1)
+    """
+    cs = _require(system)
+    M, C, G, Q = system.mass_matrix, system.coriolis_matrix, system.gravity_vector, \
+        system.forces
+    qd = sp.Matrix(system.velocities)
+    f = _tau_vector(tau, system.n) + Q - C * qd - G
+    Psi = cs.jacobian
+    Minv = M.inv() if system.n > 2 else M.adjugate() / M.det()
+    A = Psi * Minv * Psi.T
+    lam = -A.inv() * (Psi * Minv * f + cs.rate_term)
+    if simplify:
+        lam = lam.applyfunc(lambda e: sp.factor_terms(sp.cancel(sp.together(e))))
+    return lam
+
+
+def constraint_forces(system, tau=None):
+    """Ψᵀ λ, shape (n, 1): the generalized force the constraints exert on each coordinate.
+
+    Example:
+        >>> import robodyn as rd
+        >>> constraint_forces(rd.models.cartesian_pendulum()).shape
+        (2, 1)
+    """
+    cs = _require(system)
+    lam = system.multipliers if tau is None else multipliers(system, tau)
+    F = cs.jacobian.T * lam
+    return F.applyfunc(lambda e: sp.factor_terms(sp.cancel(e)))
+
+
+def constrained_equations(system):
+    """M q̈ + C q̇ + G - Q - Ψᵀ λ with λ as unknown symbols λ_j; row i equals τ_i.
+
+    Together with the constraints these are the equations of motion of
+    Lagrange's method with multipliers.
+
+    Example:
+        >>> import robodyn as rd
+        >>> constrained_equations(rd.models.cartesian_pendulum())[0]
+        m*Derivative(x(t), (t, 2)) - 2*lambda1*x(t)
+    """
+    cs = _require(system)
+    lam = sp.Matrix(cs.multiplier_symbols)
+    qd, qdd = sp.Matrix(system.velocities), sp.Matrix(system.accelerations)
+    lhs = system.mass_matrix * qdd + system.coriolis_matrix * qd + system.gravity_vector \
+        - system.forces - cs.jacobian.T * lam
+    return lhs.applyfunc(sp.expand)
