@@ -129,7 +129,8 @@ class ConstraintSet:
         others = {f for f in expr.atoms(AppliedUndef) if f not in q}
         if others:
             raise ValueError(
-                f"{label} = {expr} involves {sorted(map(str, others))[0]}, which is not one "
+                f"{label} = {expr} involves {sorted(str(f.func) for f in others)[0]}, which "
+                f"is not one "
                 f"of the coordinates ({names}) of {self.name}")
         derivatives = expr.atoms(sp.Derivative)
         if any(d not in v for d in derivatives):
