@@ -197,12 +197,13 @@ def four_bar_linkage():
 
     The ground link joins the pivots O = (0, 0) and B = (l0, 0). The crank (link
     1, length l1) turns about O, the coupler (link 2, l2) joins the crank's end A
-    to the rocker's end, and the rocker (link 3, l3) turns about B. The
-    coordinates are the absolute angles θ1, θ2, θ3 of the three links from the
-    +x axis; closing the loop, A + l2 e(θ2) = B + l3 e(θ3), gives two holonomic
-    constraints, so one degree of freedom is left (θ1 can be the actuated one,
-    θ2 and θ3 the passive ones). Each link is a uniform rod of mass m_i
-    (inertia m_i l_i²/12 about its middle); gravity g acts along -y.
+    to the rocker's end D, and the rocker (link 3, l3) turns about B. The
+    coordinates are the absolute angles of the three links from the +x axis:
+    θ of the crank (the joint a motor would drive) and φ1, φ2 of the coupler and
+    the rocker (passive joints). Closing the loop, A + l2 e(φ1) = B + l3 e(φ2),
+    gives two holonomic constraints, so one degree of freedom is left. Each link
+    is a uniform rod of mass m_i (inertia m_i l_i²/12 about its middle); gravity
+    g acts along -y.
 
     Example:
         >>> import robodyn as rd
@@ -210,7 +211,7 @@ def four_bar_linkage():
         >>> fb.constraint_jacobian.shape
         (2, 3)
     """
-    th = dynamicsymbols("theta1:4")
+    th = dynamicsymbols("theta phi1 phi2")
     l0, l1, l2, l3 = sp.symbols("l0:4", positive=True)
     m = sp.symbols("m1:4", positive=True)
     g = sp.Symbol("g", positive=True)
