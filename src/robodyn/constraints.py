@@ -294,7 +294,7 @@ def constrained_equations(system):
     Example:
         >>> import robodyn as rd
         >>> constrained_equations(rd.models.cartesian_pendulum())[0]
-        m*Derivative(x(t), (t, 2)) - 2*lambda1*x(t)
+        -2*lambda1*x(t) + m*Derivative(x(t), (t, 2))
     """
     cs = _require(system)
     lam = sp.Matrix(cs.multiplier_symbols)
