@@ -283,8 +283,11 @@ def test_parameters_argument_checked():
         rd.LagrangianSystem([x], T_X, V_X, parameters="m k")
 
 
-def test_constraints_not_yet_supported():
-    with pytest.raises(NotImplementedError, match=r"constraints"):
+def test_as_many_constraints_as_coordinates():
+    # constraints are supported since lecture 5 (tests/test_constraints.py); one per
+    # coordinate would leave nothing to move
+    with pytest.raises(ValueError, match=r"^constraints has 1 entries but the system has 1 "
+                                         r"coordinates"):
         rd.LagrangianSystem([x], T_X, V_X, constraints=[x])
 
 
