@@ -178,6 +178,50 @@ def test_cartesian_and_angle_pendulum_give_the_same_motion(swing):
     assert_allclose(swing.energy, angle.energy, rtol=0, atol=1e-8)
 
 
+def test_applied_and_damping_forces_match_the_angle_pendulum(cart):
+    """A horizontal push F(t) on the bob and air drag -c v: the Cartesian model with the
+    rod constraint against the angle model with the torques they make about the pivot."""
+    x, y = cart.coordinates
+    m, l, g = (cart.parameters[k] for k in "mlg")
+    c = sp.Symbol("c", positive=True)
+    drag = [-c * x.diff(t), -c * y.diff(t)]
+    damped_cart = rd.LagrangianSystem([x, y], cart.kinetic, cart.potential, forces=drag,
+                                      constraints=cart.constraints.expressions)
+    th = rd.dynamicsymbols("theta")
+    damped_angle = rd.LagrangianSystem([th], m * l ** 2 * th.diff(t) ** 2 / 2,
+                                       m * g * l * (1 - sp.cos(th)),
+                                       forces=[-c * l ** 2 * th.diff(t)])
+    p = {**P, "c": 0.3}
+    def horizontal(time, q, qd):
+        return [2.0 * np.sin(3.0 * time), 0.0]
+
+    def about_pivot(time, q, qd):          # torque of (F, 0) at (l sin θ, -l cos θ)
+        return [2.0 * np.sin(3.0 * time) * p["l"] * np.cos(q[0])]
+
+    q0, qd0 = start(0.8, 0.5)
+    tr_c = rd.simulate(damped_cart, q0, qd0, (0, 8), params=p, tau=horizontal)
+    tr_a = rd.simulate(damped_angle, [0.8], [0.5], (0, 8), params=p, tau=about_pivot,
+                       t_eval=tr_c.t)
+    theta, omega = angle_and_rate(tr_c)
+    assert_allclose(theta, tr_a.q[:, 0], atol=1e-7)
+    assert_allclose(omega, tr_a.qd[:, 0], atol=1e-6)
+    # the constraint force is still the rod force: along the rod, no work
+    F, q = tr_c.constraint_forces, tr_c.q
+    assert np.max(np.abs(F[:, 0] * q[:, 1] - F[:, 1] * q[:, 0])) < 1e-7    # parallel to the rod
+    assert np.max(np.abs(np.sum(F * tr_c.qd, axis=1))) < 1e-7
+    # the symbolic closed form with the forces Q and τ gives the same constraint force
+    Fx = sp.Symbol("F_x", real=True)
+    symbolic = rd.constraints.constraint_forces(damped_cart, tau=[Fx, 0])
+    for k in (100, 500):
+        subs = {x.diff(t): tr_c.qd[k, 0], y.diff(t): tr_c.qd[k, 1], x: q[k, 0], y: q[k, 1],
+                m: p["m"], l: p["l"], g: p["g"], c: p["c"], Fx: tr_c.tau[k, 0]}
+        assert_allclose(np.array(symbolic.xreplace(subs), dtype=float)[:, 0], F[k], atol=1e-6)
+    # energy balance: the push and the drag change T + V, the rod does not
+    power = tr_c.tau[:, 0] * tr_c.qd[:, 0] - p["c"] * np.sum(tr_c.qd ** 2, axis=1)
+    work = np.sum((power[1:] + power[:-1]) / 2 * np.diff(tr_c.t))
+    assert tr_c.energy[-1] - tr_c.energy[0] == pytest.approx(work, rel=1e-4, abs=1e-5)
+
+
 def test_drift_stays_below_1e6_l2_with_stabilization_and_grows_without(cart, swing):
     nc = swing.model.constraints
     l2 = P["l"] ** 2
@@ -333,6 +377,30 @@ def test_knife_edge_agrees_with_sympy_nonholonomic_constraints():
         assert_allclose(num.constraints.accelerations(q, qd)[0], qdd, rtol=1e-12, atol=1e-12)
         assert_allclose(num.constraints.constraint_forces(q, qd), force, rtol=1e-12,
                         atol=1e-12)
+
+
+def test_symbolic_multipliers_of_the_closed_chain_match_the_numeric_ones(four_bar):
+    """The symbolic closed form with n = 3, m = 2 (LU solves, no simplification) evaluated
+    at a state equals the numeric λ."""
+    num = four_bar.numeric(FB)
+    q, qd = num.constraints.project([2.0, 0.4, 1.9], [1.5, 0.0, 0.0], keep=[0])
+    th = four_bar.coordinates
+    subs = {**{a.diff(t): v for a, v in zip(th, qd, strict=True)},
+            **{a: v for a, v in zip(th, q, strict=True)},
+            **{four_bar.parameters[k]: v for k, v in FB.items()}}
+    lam = np.array(four_bar.multipliers.xreplace(subs), dtype=float)[:, 0]
+    assert_allclose(lam, num.constraints.multipliers(q, qd), rtol=1e-10)
+    force = np.array(four_bar.constraint_forces.xreplace(subs), dtype=float)[:, 0]
+    assert_allclose(force, num.constraints.constraint_forces(q, qd), rtol=1e-10, atol=1e-12)
+
+
+def test_knife_edge_multiplier_is_m_v_omega():
+    knife = rd.models.knife_edge()
+    x, y, phi = knife.coordinates
+    m = knife.parameters["m"]
+    v = sp.cos(phi) * x.diff(t) + sp.sin(phi) * y.diff(t)     # the speed along the blade
+    assert sp.simplify(knife.multipliers[0] - m * v * phi.diff(t)) == 0
+    assert knife.constraints.kinds == ["pfaffian"]
 
 
 # -- the four-bar linkage and the knife edge in motion -----------------------------------------

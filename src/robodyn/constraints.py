@@ -263,12 +263,23 @@ def multipliers(system, tau=None, simplify=True):
     qd = sp.Matrix(system.velocities)
     f = _tau_vector(tau, system.n) + Q - C * qd - G
     Psi = cs.jacobian
-    Minv = M.inv() if system.n > 2 else M.adjugate() / M.det()
-    A = Psi * Minv * Psi.T
-    lam = -A.inv() * (Psi * Minv * f + cs.rate_term)
-    if simplify:
-        lam = lam.applyfunc(lambda e: sp.factor_terms(sp.cancel(sp.together(e))))
-    return lam
+    # solves, not inverses: M⁻¹Ψᵀ and M⁻¹f by one LU factorization of M, then the m × m system
+    X = M.LUsolve(Psi.T.row_join(f))
+    A = Psi * X[:, :cs.m]
+    lam = -A.LUsolve(Psi * X[:, cs.m] + cs.rate_term)
+    return lam.applyfunc(_tidy) if simplify else lam
+
+
+def _tidy(expr):
+    """Cancel and, for small trigonometric results, trigsimp (sin² + cos² = 1). Both are
+    cheap for a pendulum's few terms and ruinous for a closed chain's thousands: large
+    expressions are left as they are."""
+    if sp.count_ops(expr) >= 400:
+        return expr
+    expr = sp.factor_terms(sp.cancel(sp.together(expr)))
+    if expr.has(sp.sin, sp.cos) and sp.count_ops(expr) < 120:
+        expr = sp.factor_terms(sp.trigsimp(expr))
+    return expr
 
 
 def constraint_forces(system, tau=None):
@@ -281,8 +292,7 @@ def constraint_forces(system, tau=None):
     """
     cs = _require(system)
     lam = system.multipliers if tau is None else multipliers(system, tau)
-    F = cs.jacobian.T * lam
-    return F.applyfunc(lambda e: sp.factor_terms(sp.cancel(e)))
+    return (cs.jacobian.T * lam).applyfunc(_tidy)
 
 
 def constrained_equations(system):
