@@ -179,19 +179,20 @@ def test_cartesian_and_angle_pendulum_give_the_same_motion(swing):
 
 
 def test_applied_and_damping_forces_match_the_angle_pendulum(cart):
-    """A horizontal push F(t) on the bob and air drag -c v: the Cartesian model with the
-    rod constraint against the angle model with the torques they make about the pivot."""
+    """A horizontal push F(t) on the bob (the actuator τ), a steady wind W and air drag -c v
+    (generalized forces Q): the Cartesian model with the rod constraint against the angle
+    model with the torques they make about the pivot."""
     x, y = cart.coordinates
     m, l, g = (cart.parameters[k] for k in "mlg")
-    c = sp.Symbol("c", positive=True)
-    drag = [-c * x.diff(t), -c * y.diff(t)]
+    c, W = sp.symbols("c W", positive=True)
+    drag = [-c * x.diff(t) + W, -c * y.diff(t)]
     damped_cart = rd.LagrangianSystem([x, y], cart.kinetic, cart.potential, forces=drag,
                                       constraints=cart.constraints.expressions)
     th = rd.dynamicsymbols("theta")
     damped_angle = rd.LagrangianSystem([th], m * l ** 2 * th.diff(t) ** 2 / 2,
                                        m * g * l * (1 - sp.cos(th)),
-                                       forces=[-c * l ** 2 * th.diff(t)])
-    p = {**P, "c": 0.3}
+                                       forces=[-c * l ** 2 * th.diff(t) + W * l * sp.cos(th)])
+    p = {**P, "c": 0.3, "W": 1.5}
     def horizontal(time, q, qd):
         return [2.0 * np.sin(3.0 * time), 0.0]
 
@@ -214,10 +215,10 @@ def test_applied_and_damping_forces_match_the_angle_pendulum(cart):
     symbolic = rd.constraints.constraint_forces(damped_cart, tau=[Fx, 0])
     for k in (100, 500):
         subs = {x.diff(t): tr_c.qd[k, 0], y.diff(t): tr_c.qd[k, 1], x: q[k, 0], y: q[k, 1],
-                m: p["m"], l: p["l"], g: p["g"], c: p["c"], Fx: tr_c.tau[k, 0]}
+                m: p["m"], l: p["l"], g: p["g"], c: p["c"], W: p["W"], Fx: tr_c.tau[k, 0]}
         assert_allclose(np.array(symbolic.xreplace(subs), dtype=float)[:, 0], F[k], atol=1e-6)
     # energy balance: the push and the drag change T + V, the rod does not
-    power = tr_c.tau[:, 0] * tr_c.qd[:, 0] - p["c"] * np.sum(tr_c.qd ** 2, axis=1)
+    power = (tr_c.tau[:, 0] + p["W"]) * tr_c.qd[:, 0] - p["c"] * np.sum(tr_c.qd ** 2, axis=1)
     work = np.sum((power[1:] + power[:-1]) / 2 * np.diff(tr_c.t))
     assert tr_c.energy[-1] - tr_c.energy[0] == pytest.approx(work, rel=1e-4, abs=1e-5)
 
