@@ -213,7 +213,7 @@ def _admissible_start(nc, q0, qd0, name):
             warnings.warn(
                 f"{label} = {given.tolist()} is slightly off the constraints of {name} "
                 f"({what}); it was projected onto them: {label} = "
-                f"{np.round(fixed, 9).tolist()}", ConstraintWarning, stacklevel=3)
+                f"{np.round(fixed, 9).tolist()}", ConstraintWarning, stacklevel=4)
     J = nc.jacobian(q)
     rank = np.linalg.matrix_rank(J, tol=1e-9 * max(np.max(np.abs(J)), 1e-300))
     if rank < nc.m:
