@@ -10,3 +10,4 @@ parts:
   - caption: Reference
     chapters:
       - file: book/notation
+      - file: book/references

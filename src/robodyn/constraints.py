@@ -29,11 +29,12 @@ from __future__ import annotations
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
-from sympy.physics.mechanics import dynamicsymbols
 
 from ._validate import check_expression
 
-t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics (and lagrange.py)
+# the time symbol of lagrange.py and sympy.physics.mechanics (dynamicsymbols._t); made here
+# rather than imported, so that import robodyn does not load sympy.physics
+t = sp.Symbol("t")
 
 __all__ = ["ConstraintSet", "ConstraintWarning", "multipliers", "constraint_forces",
            "constrained_equations"]

@@ -22,14 +22,27 @@ Example:
 from __future__ import annotations
 
 import sympy as sp
-from sympy.physics.mechanics import dynamicsymbols
-from sympy.physics.vector.printing import vlatex
 
 from . import constraints as _constraints
 from ._validate import check_expression
 from .constraints import ConstraintSet
 
-t = dynamicsymbols._t  # the time symbol shared with sympy.physics.mechanics
+t = sp.Symbol("t")  # the time symbol, the same as sympy.physics.mechanics.dynamicsymbols._t
+
+
+def dynamicsymbols(names, level=0, **assumptions):
+    """Functions of time t, as sympy.physics.mechanics.dynamicsymbols makes them.
+
+    sympy.physics.vector takes a third of a second to import, so it is loaded on
+    the first call rather than with robodyn.
+
+    Example:
+        >>> dynamicsymbols('q1 q2')
+        [q1(t), q2(t)]
+    """
+    from sympy.physics.vector import dynamicsymbols as make
+
+    return make(names, level, **assumptions)
 
 __all__ = ["LagrangianSystem", "dynamicsymbols", "t"]
 
@@ -79,11 +92,12 @@ class LagrangianSystem:
             name -> Symbol; by default every free symbol except t, sorted by
             name.
         name: a short human-readable name used in messages.
-        mass_matrix, gravity_vector: optional closed forms of M(q) and G(q)
-            that the caller has derived (models.planar_arm does, to keep sums of
-            angles together); they are used instead of differentiating T and V,
-            and the equations of motion are then assembled as M q̈ + C q̇ + G - Q.
-            They must agree with T and V: the tests of every model check this.
+        mass_matrix, gravity_vector, coriolis_matrix: optional closed forms of
+            M(q), G(q) and C(q, q̇) that the caller has derived (models.planar_arm
+            does, to keep sums of angles together); they are used instead of
+            differentiating T and V, and with M given the equations of motion are
+            assembled as M q̈ + C q̇ + G - Q. They must agree with T and V (C with
+            the Christoffel symbols of M): the tests of every model check this.
 
     Example:
         >>> import sympy as sp, robodyn as rd
@@ -94,7 +108,8 @@ class LagrangianSystem:
     """
 
     def __init__(self, coordinates, kinetic, potential, forces=None, constraints=None,
-                 parameters=None, name=None, mass_matrix=None, gravity_vector=None):
+                 parameters=None, name=None, mass_matrix=None, gravity_vector=None,
+                 coriolis_matrix=None):
         self.name = str(name) if name is not None else "the system"
         self.coordinates = self._check_coordinates(coordinates)
         n = len(self.coordinates)
@@ -131,12 +146,14 @@ class LagrangianSystem:
             self.constraints.check_independent(self.parameters)
         self._cache = {}
         self._structured = mass_matrix is not None
-        for key, given, shape in (("M", mass_matrix, (n, n)), ("G", gravity_vector, (n, 1))):
+        closed_forms = (("M", "mass_matrix", mass_matrix, (n, n)),
+                        ("C", "coriolis_matrix", coriolis_matrix, (n, n)),
+                        ("G", "gravity_vector", gravity_vector, (n, 1)))
+        for key, arg, given, shape in closed_forms:
             if given is not None:
                 given = sp.Matrix(given)
                 if given.shape != shape:
-                    raise ValueError(f"{'mass_matrix' if key == 'M' else 'gravity_vector'} "
-                                     f"must have shape {shape}, got {given.shape}")
+                    raise ValueError(f"{arg} must have shape {shape}, got {given.shape}")
                 self._cache[key] = given
 
     # -- input checks -------------------------------------------------------
@@ -396,8 +413,9 @@ class Derivation:
 
     def _lines(self):
         """One (left side, right side) pair of LaTeX per displayed equation."""
+        from sympy.physics.vector.printing import vlatex as lx  # (see dynamicsymbols)
+
         sys = self.system
-        lx = vlatex
         rows = [(r"L = T - V", lx(sys.lagrangian))]
         for i, (q, v) in enumerate(zip(sys.coordinates, sys.velocities, strict=True)):
             qs, vs = lx(q), lx(v)

@@ -1,10 +1,15 @@
 """From symbolic equations to fast numpy functions, with the parameters bound by name.
 
-`NumericModel` lambdifies M(q), C(q, q̇), G(q), the generalized forces Q and the
-energy once, with common-subexpression elimination and the parameter values
-substituted before code generation (so the generated code holds plain numbers).
-Every method takes one state, shape ``(n,)``, or a batch with a leading sample
-axis, shape ``(samples, n)``, and answers in kind.
+`NumericModel` evaluates M(q), C(q, q̇), G(q), the generalized forces Q, the
+inverse dynamics and the energy with code generated once per system (sympy's
+lambdify with common-subexpression elimination), the parameters passed in as
+numbers: a new set of parameter values (a slider moved) costs no code
+generation. Every method takes one state, shape ``(n,)``, or a batch with a
+leading sample axis, shape ``(samples, n)``, and answers in kind; batches are
+worked through in blocks, so that the temporaries stay small and in cache.
+The ODE right-hand side is a generated plain-Python function (the `math`
+module, q̈ solved in closed form or by an unrolled Cholesky factorization),
+the fastest way to evaluate a single state from Python.
 
 Example:
     >>> import robodyn as rd
@@ -14,6 +19,8 @@ Example:
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import sympy as sp
@@ -33,7 +40,7 @@ def bind_parameters(system, params):
     Example:
         >>> import robodyn as rd
         >>> bind_parameters(rd.models.spring_mass(), {'k': 4, 'm': 1})
-        {'k': 4.0, 'm': 1.0}
+        {'m': 1.0, 'k': 4.0}
     """
     wanted = system.parameters
     if params is None:
@@ -68,6 +75,108 @@ def bind_parameters(system, params):
     return bound
 
 
+class _Compiled:
+    """The generated functions of one system, parameters as trailing arguments.
+
+    Built once per LagrangianSystem (and kept on it); every NumericModel of that
+    system shares them.
+    """
+
+    def __init__(self, system):
+        n = self.n = system.n
+        q = sp.symbols(f"q0:{n}", real=True)
+        v = sp.symbols(f"v0:{n}", real=True)
+        a = sp.symbols(f"a0:{n}", real=True)
+        time = sp.Symbol("time", real=True)
+        p = sp.symbols(f"p0:{len(system.parameters)}", real=True)
+        plain_of = {**dict(zip(system.velocities, v, strict=True)),
+                    **dict(zip(system.accelerations, a, strict=True))}
+        coords = dict(zip(system.coordinates, q, strict=True))
+        params = dict(zip(system.parameters.values(), p, strict=True))
+
+        def plain(expr):  # q(t), q̇(t) -> plain symbols, t -> time, parameters -> p_k
+            expr = sp.sympify(expr).xreplace(plain_of).xreplace(coords)
+            return expr.xreplace(params).xreplace({t: time})
+
+        M = [plain(e) for e in system.mass_matrix]
+        C = [plain(e) for e in system.coriolis_matrix]
+        G = [plain(e) for e in system.gravity_vector]
+        Q = [plain(e) for e in system.forces]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
+        tau = list(sp.Matrix(n, n, M) * sp.Matrix(a) + sp.Matrix(h))
+        E = [plain(system.energy)]
+        allowed = set(q) | set(v) | set(a) | {time} | set(p)
+        for label, exprs in [("M", M), ("h", h), ("energy", E)]:
+            bad = set().union(*(e.free_symbols for e in exprs)) - allowed
+            if bad:
+                raise ValueError(f"{system.name}: {label} contains {sorted(map(str, bad))}, "
+                                 "which are neither coordinates nor parameters")
+        qv, qvt = [*q, *p], [*q, *v, time, *p]
+        self.M = sp.lambdify(qv, M, modules="numpy", cse=True)
+        self.C = sp.lambdify(qvt, C, modules="numpy", cse=True)
+        self.G = sp.lambdify(qv, G, modules="numpy", cse=True)
+        self.Q = sp.lambdify(qvt, Q, modules="numpy", cse=True)
+        self.h = sp.lambdify(qvt, h, modules="numpy", cse=True)
+        self.E = sp.lambdify(qvt, E, modules="numpy", cse=True)
+        # the whole inverse dynamics as one expression list: no (N, n, n) M in between
+        self.tau = sp.lambdify([*q, *v, *a, time, *p], tau, modules="numpy", cse=True)
+        self.rhs_source = _rhs_source(n, M, h, q, v, time, p)
+        self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
+
+
+def _rhs_source(n, M, h, q, v, time, p):
+    """Python source of f(time, y, tau) = (q̇, M⁻¹ (τ - h)) for plain floats.
+
+    M⁻¹ is applied in closed form for n ≤ 2 and by an unrolled Cholesky
+    factorization (M is symmetric positive definite) above.
+    """
+    from sympy.printing.pycode import PythonCodePrinter
+
+    printer = PythonCodePrinter({"fully_qualified_modules": False, "standard": "python3"})
+    upper = [(i, j) for i in range(n) for j in range(i, n)]
+    names = {s: s.name for s in (*q, *v, *p)} | {time: "time"}
+    replacements, reduced = sp.cse([M[i * n + j] for i, j in upper] + h,
+                                   symbols=sp.numbered_symbols("x"))
+    body = ["def rhs(time, y, tau=None):",
+            f"    {', '.join(names[s] for s in (*q, *v))}, = y.tolist()"]
+    body += [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
+    for (i, j), e in zip(upper, reduced):
+        body.append(f"    m{i}{j} = {printer.doprint(e)}")
+    for i, e in enumerate(reduced[len(upper):]):
+        body.append(f"    b{i} = -({printer.doprint(e)})")
+    body.append("    if tau is not None:")
+    body += [f"        b{i} += tau[{i}]" for i in range(n)]
+    if n == 1:
+        body.append("    a0 = b0 / m00")
+    elif n == 2:
+        body += ["    det = m00 * m11 - m01 * m01",
+                 "    a0 = (m11 * b0 - m01 * b1) / det",
+                 "    a1 = (m00 * b1 - m01 * b0) / det"]
+    else:  # M = L Lᵀ, then L z = b and Lᵀ a = z, unrolled
+        def m(i, j):
+            return f"m{min(i, j)}{max(i, j)}"
+        for j in range(n):
+            square = " - ".join([m(j, j)] + [f"L{j}{k} * L{j}{k}" for k in range(j)])
+            body.append(f"    d{j} = 1.0 / sqrt({square})")
+            for i in range(j + 1, n):
+                rest = "".join(f" - L{i}{k} * L{j}{k}" for k in range(j))
+                body.append(f"    L{i}{j} = ({m(i, j)}{rest}) * d{j}")
+        for i in range(n):
+            rest = "".join(f" - L{i}{k} * z{k}" for k in range(i))
+            body.append(f"    z{i} = (b{i}{rest}) * d{i}")
+        for i in reversed(range(n)):
+            rest = "".join(f" - L{k}{i} * a{k}" for k in range(i + 1, n))
+            body.append(f"    a{i} = (z{i}{rest}) * d{i}")
+    body.append(f"    return [{', '.join([names[s] for s in v] + [f'a{i}' for i in range(n)])}]")
+    return "\n".join(body) + "\n"
+
+
+# the functions generated code may call, by their plain names
+_MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+
+_BLOCK = 4096  # samples per block of a batch: the temporaries stay in cache
+
+
 class NumericModel:
     """Numeric M, C, G, inverse and forward dynamics and energy of a LagrangianSystem.
 
@@ -85,40 +194,14 @@ class NumericModel:
         self.system = system
         self.n = system.n
         self.params = bind_parameters(system, params)
-        n = self.n
-        self._q = sp.symbols(f"q0:{n}", real=True)
-        self._qd = sp.symbols(f"qd0:{n}", real=True)
-        values = {system.parameters[k]: sp.Float(v) for k, v in self.params.items()}
-
-        def plain(expr):
-            # q(t), q̇(t) -> plain symbols; parameters -> numbers.
-            to_q = dict(zip(system.coordinates, self._q, strict=True))
-            expr = sp.sympify(expr).xreplace(dict(zip(system.velocities, self._qd, strict=True)))
-            return expr.xreplace(to_q).xreplace(values)
-
-        M = [plain(e) for e in system.mass_matrix]
-        C = [plain(e) for e in system.coriolis_matrix]
-        G = [plain(e) for e in system.gravity_vector]
-        Q = [plain(e) for e in system.forces]
-        qd_vec = sp.Matrix(self._qd)
-        h = list(sp.Matrix(n, n, C) * qd_vec + sp.Matrix(G) - sp.Matrix(Q))
-        E = [plain(system.energy)]
-        for name, exprs in [("M", M), ("h", h)]:
-            bad = set().union(*(e.free_symbols for e in exprs)) - set(self._q) - \
-                set(self._qd) - {t}
-            if bad:
-                raise ValueError(f"{system.name}: {name} still contains {sorted(map(str, bad))}"
-                                 " after binding the parameters")
-        args_q, args_s = list(self._q), [*self._q, *self._qd, t]
-        # numpy versions for batches, math versions for the single-state ODE right-hand side
-        self._M = sp.lambdify(args_q, M, modules="numpy", cse=True)
-        self._C = sp.lambdify(args_s, C, modules="numpy", cse=True)
-        self._G = sp.lambdify(args_q, G, modules="numpy", cse=True)
-        self._Q = sp.lambdify(args_s, Q, modules="numpy", cse=True)
-        self._h = sp.lambdify(args_s, h, modules="numpy", cse=True)
-        self._E = sp.lambdify(args_s, E, modules="numpy", cse=True)
-        self._M_math = sp.lambdify(args_q, M, modules="math", cse=True)
-        self._h_math = sp.lambdify(args_s, h, modules="math", cse=True)
+        self._code = system._cached("compiled", lambda: _Compiled(system))
+        self._p = tuple(self.params.values())
+        # the right-hand side reads the parameters as globals p0, p1, ...: binding new
+        # values runs the compiled definition again, which takes microseconds
+        scope = dict(_MATH_NAMES)
+        scope.update({f"p{k}": value for k, value in enumerate(self._p)})
+        exec(self._code.rhs_code, scope)
+        self._rhs = scope["rhs"]
 
     def __repr__(self):
         values = ", ".join(f"{k}={v:g}" for k, v in self.params.items())
@@ -165,31 +248,31 @@ class NumericModel:
             array([[2.]])
         """
         (q,), batch, N = self._states(q=q)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
+        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
         return M if batch else M[0]
 
     def coriolis_matrix(self, q, qd):
         """C(q, q̇): (n, n), or (samples, n, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        C = self._fill(self._C(*q.T, *qd.T, 0.0), N, (self.n, self.n))
+        C = self._fill(self._code.C(*q.T, *qd.T, 0.0, *self._p), N, (self.n, self.n))
         return C if batch else C[0]
 
     def gravity_vector(self, q):
         """G(q) = ∂V/∂q: (n,), or (samples, n)."""
         (q,), batch, N = self._states(q=q)
-        G = self._fill(self._G(*q.T), N, (self.n,))
+        G = self._fill(self._code.G(*q.T, *self._p), N, (self.n,))
         return G if batch else G[0]
 
     def generalized_forces(self, q, qd, t=0.0):
         """The non-conservative generalized forces Q(q, q̇, t): (n,), or (samples, n)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        Q = self._fill(self._Q(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        Q = self._fill(self._code.Q(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         return Q if batch else Q[0]
 
     def bias(self, q, qd, t=0.0):
         """h = C(q, q̇) q̇ + G(q) - Q(q, q̇, t), the torque needed at zero acceleration."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         return h if batch else h[0]
 
     def inverse_dynamics(self, q, qd, qdd, t=0.0):
@@ -202,9 +285,14 @@ class NumericModel:
             array([4.])
         """
         (q, qd, qdd), batch, N = self._states(q=q, qd=qd, qdd=qdd)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
-        tau = np.einsum("sij,sj->si", M, qdd) + h
+        time = self._time(t, N)
+        tau = np.empty((N, self.n))
+        for start in range(0, N, _BLOCK):
+            block = slice(start, start + _BLOCK)
+            at = time if np.ndim(time) == 0 else time[block]
+            values = self._code.tau(*q[block].T, *qd[block].T, *qdd[block].T, at, *self._p)
+            for k, value in enumerate(values):
+                tau[block, k] = value  # a constant entry broadcasts here
         return tau if batch else tau[0]
 
     def forward_dynamics(self, q, qd, tau=None, t=0.0):
@@ -219,8 +307,8 @@ class NumericModel:
         if tau is None:
             tau = np.zeros(self.n)
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
-        M = self._fill(self._M(*q.T), N, (self.n, self.n))
-        h = self._fill(self._h(*q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        M = self._fill(self._code.M(*q.T, *self._p), N, (self.n, self.n))
+        h = self._fill(self._code.h(*q.T, *qd.T, self._time(t, N), *self._p), N, (self.n,))
         qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
         return qdd if batch else qdd[0]
 
@@ -233,7 +321,7 @@ class NumericModel:
             1.0
         """
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        E = self._fill(self._E(*q.T, *qd.T, 0.0), N, (1,))[:, 0]
+        E = self._fill(self._code.E(*q.T, *qd.T, 0.0, *self._p), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
     @property
@@ -256,31 +344,23 @@ class NumericModel:
         """The first-order right-hand side f(t, y), y = (q, q̇), for scipy's solve_ivp.
 
         `tau_fn(t, q, qd)` gives the actuator forces (None: no actuator). Single
-        states only, evaluated with the `math` module: this is the hot loop of
-        simulation.
+        states only: this is the hot loop of simulation, a generated plain-Python
+        function of floats.
+
+        Example:
+            >>> import numpy as np, robodyn as rd
+            >>> f = rd.models.spring_mass().numeric({'m': 2.0, 'k': 8.0}).ode_rhs()
+            >>> f(0.0, np.array([1.0, 0.5]))
+            [0.5, -4.0]
         """
-        n, Mf, hf = self.n, self._M_math, self._h_math
+        rhs, n = self._rhs, self.n
+        if tau_fn is None:
+            return rhs
 
-        def rhs(time, y):
-            args = y.tolist()
-            b = hf(*args, time)
-            if tau_fn is not None:
-                tau = tau_fn(time, y[:n], y[n:])
-                b = [tau[i] - b[i] for i in range(n)]
-            else:
-                b = [-v for v in b]
-            M = Mf(*args[:n])
-            if n == 1:
-                acc = [b[0] / M[0]]
-            elif n == 2:
-                a, bb, c, d = M
-                det = a * d - bb * c
-                acc = [(d * b[0] - bb * b[1]) / det, (a * b[1] - c * b[0]) / det]
-            else:
-                acc = np.linalg.solve(np.reshape(M, (n, n)), b).tolist()
-            return args[n:] + acc
+        def forced(time, y):
+            return rhs(time, y, tau_fn(time, y[:n], y[n:]))
 
-        return rhs
+        return forced
 
 
 class NumericConstraints:
@@ -311,25 +391,12 @@ class NumericConstraints:
         self.m, self.n = cs.m, model.n
         self.kinds = list(cs.kinds)
         self._holonomic_rows = np.array([k == "holonomic" for k in cs.kinds])
-        values = {system.parameters[k]: sp.Float(v) for k, v in model.params.items()}
-        to_qd = dict(zip(system.velocities, model._qd, strict=True))
-        to_q = dict(zip(system.coordinates, model._q, strict=True))
-
-        def plain(expr):
-            return sp.sympify(expr).xreplace(to_qd).xreplace(to_q).xreplace(values)
-
-        # η for holonomic rows; Pfaffian rows have no position-level residual (0)
-        eta = [plain(e) if k == "holonomic" else sp.S.Zero
-               for e, k in zip(cs.expressions, cs.kinds, strict=True)]
-        J = [plain(e) for e in cs.jacobian]
-        R = [plain(e) for e in cs.rate_term]
-        args_q, args_s = list(model._q), [*model._q, *model._qd]
-        self._eta = sp.lambdify(args_q, eta, modules="numpy", cse=True)
-        self._J = sp.lambdify(args_q, J, modules="numpy", cse=True)
-        self._R = sp.lambdify(args_s, R, modules="numpy", cse=True)
-        self._eta_math = sp.lambdify(args_q, eta, modules="math", cse=True)
-        self._J_math = sp.lambdify(args_q, J, modules="math", cse=True)
-        self._R_math = sp.lambdify(args_s, R, modules="math", cse=True)
+        self._c = system._cached("compiled constraints", lambda: _CompiledConstraints(system))
+        self._p = model._p
+        p = self._p
+        # single-state versions for the ODE right-hand side and the projection
+        self._eta_math = lambda *q: self._c.eta_math(*q, *p)
+        self._J_math = lambda *q: self._c.J_math(*q, *p)
 
     def __repr__(self):
         return f"<NumericConstraints of {self.model.system.name}: {self.m} constraints>"
@@ -338,25 +405,25 @@ class NumericConstraints:
     def residual(self, q):
         """η(q) for each constraint (0 for Pfaffian ones): (m,), or (samples, m)."""
         (q,), batch, N = self.model._states(q=q)
-        out = NumericModel._fill(self._eta(*q.T), N, (self.m,))
+        out = NumericModel._fill(self._c.eta(*q.T, *self._p), N, (self.m,))
         return out if batch else out[0]
 
     def jacobian(self, q):
         """Ψ(q): (m, n), or (samples, m, n)."""
         (q,), batch, N = self.model._states(q=q)
-        out = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
+        out = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
         return out if batch else out[0]
 
     def rate_term(self, q, qd):
         """Ψ̇(q, q̇) q̇: (m,), or (samples, m)."""
         (q, qd), batch, N = self.model._states(q=q, qd=qd)
-        out = NumericModel._fill(self._R(*q.T, *qd.T), N, (self.m,))
+        out = NumericModel._fill(self._c.R(*q.T, *qd.T, *self._p), N, (self.m,))
         return out if batch else out[0]
 
     def velocity_residual(self, q, qd):
         """Ψ(q) q̇, zero along an admissible motion: (m,), or (samples, m)."""
         (q, qd), batch, N = self.model._states(q=q, qd=qd)
-        J = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
+        J = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
         out = np.einsum("sij,sj->si", J, qd)
         return out if batch else out[0]
 
@@ -373,11 +440,12 @@ class NumericConstraints:
             tau = np.zeros(self.n)
         alpha, beta = _check_baumgarte(baumgarte)
         (q, qd, tau), batch, N = model._states(q=q, qd=qd, tau=tau)
-        M = NumericModel._fill(model._M(*q.T), N, (self.n, self.n))
-        h = NumericModel._fill(model._h(*q.T, *qd.T, model._time(t, N)), N, (self.n,))
-        J = NumericModel._fill(self._J(*q.T), N, (self.m, self.n))
-        gamma = NumericModel._fill(self._R(*q.T, *qd.T), N, (self.m,))
-        eta = NumericModel._fill(self._eta(*q.T), N, (self.m,))
+        p, code = self._p, model._code
+        M = NumericModel._fill(code.M(*q.T, *p), N, (self.n, self.n))
+        h = NumericModel._fill(code.h(*q.T, *qd.T, model._time(t, N), *p), N, (self.n,))
+        J = NumericModel._fill(self._c.J(*q.T, *p), N, (self.m, self.n))
+        gamma = NumericModel._fill(self._c.R(*q.T, *qd.T, *p), N, (self.m,))
+        eta = NumericModel._fill(self._c.eta(*q.T, *p), N, (self.m,))
         target = -gamma - 2 * alpha * np.einsum("sij,sj->si", J, qd) - beta ** 2 * eta
         qdd, lam = _solve_constrained(M, tau - h, J, target)
         return (qdd, lam) if batch else (qdd[0], lam[0])
@@ -396,8 +464,8 @@ class NumericConstraints:
         """f(t, y), y = (q, q̇), of the constrained motion with Baumgarte's stabilization."""
         n, m = self.n, self.m
         alpha, beta = _check_baumgarte(baumgarte)
-        Mf, hf = self.model._M_math, self.model._h_math
-        Jf, Rf, Ef = self._J_math, self._R_math, self._eta_math
+        kkt, p = self._c.kkt_math, self._p
+        nn, mn = n * n, m * n
         # The hot loop solves the equivalent saddle-point system
         #   [M  -Ψᵀ] [q̈]   [f     ]
         #   [Ψ   0 ] [λ] = [target]
@@ -406,19 +474,17 @@ class NumericConstraints:
         b = np.empty(n + m)
 
         def rhs(time, y):
-            args = y.tolist()
             qd = y[n:]
-            h = hf(*args, time)
-            if tau_fn is None:
-                b[:n] = [-v for v in h]
-            else:
-                b[:n] = tau_fn(time, y[:n], qd) - np.array(h, dtype=float)
-            K[:n, :n] = np.reshape(Mf(*args[:n]), (n, n))
-            J = np.reshape(Jf(*args[:n]), (m, n))
+            # one generated call gives M, h, Ψ, Ψ̇q̇ and η at this state
+            values = np.array(kkt(*y.tolist(), time, *p), dtype=float)
+            h = values[nn:nn + n]
+            J = values[nn + n:nn + n + mn].reshape(m, n)
+            gamma, eta = values[nn + n + mn:nn + n + mn + m], values[nn + n + mn + m:]
+            b[:n] = -h if tau_fn is None else tau_fn(time, y[:n], qd) - h
+            K[:n, :n] = values[:nn].reshape(n, n)
             K[n:, :n] = J
             K[:n, n:] = -J.T
-            b[n:] = -np.array(Rf(*args), dtype=float) - 2 * alpha * (J @ qd) \
-                - beta ** 2 * np.array(Ef(*args[:n]), dtype=float)
+            b[n:] = -gamma - 2 * alpha * (J @ qd) - beta ** 2 * eta
             return np.concatenate([qd, np.linalg.solve(K, b)[:n]])
 
         return rhs
@@ -530,3 +596,42 @@ def _solve_constrained(M, f, J, target):
     lam = np.linalg.solve(A, (target - np.einsum("sij,sj->si", J, u))[..., None])[..., 0]
     qdd = u + np.einsum("sij,sj->si", MinvJT, lam)
     return qdd, lam
+
+
+class _CompiledConstraints:
+    """The generated constraint functions of one system, parameters as trailing arguments
+    (the same convention as _Compiled), built once and kept on the system."""
+
+    def __init__(self, system):
+        n, cs = system.n, system.constraints
+        q = sp.symbols(f"q0:{n}", real=True)
+        v = sp.symbols(f"v0:{n}", real=True)
+        time = sp.Symbol("time", real=True)
+        p = sp.symbols(f"p0:{len(system.parameters)}", real=True)
+        plain_of = dict(zip(system.velocities, v, strict=True))
+        coords = dict(zip(system.coordinates, q, strict=True))
+        params = dict(zip(system.parameters.values(), p, strict=True))
+
+        def plain(expr):  # q(t), q̇(t) -> plain symbols, t -> time, parameters -> p_k
+            expr = sp.sympify(expr).xreplace(plain_of).xreplace(coords)
+            return expr.xreplace(params).xreplace({t: time})
+
+        # η for holonomic rows; Pfaffian rows have no position-level residual (0)
+        eta = [plain(e) if k == "holonomic" else sp.S.Zero
+               for e, k in zip(cs.expressions, cs.kinds, strict=True)]
+        J = [plain(e) for e in cs.jacobian]
+        R = [plain(e) for e in cs.rate_term]
+        M = [plain(e) for e in system.mass_matrix]
+        C = [plain(e) for e in system.coriolis_matrix]
+        G = [plain(e) for e in system.gravity_vector]
+        Q = [plain(e) for e in system.forces]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
+        qp, qvp = [*q, *p], [*q, *v, *p]
+        self.eta = sp.lambdify(qp, eta, modules="numpy", cse=True)
+        self.J = sp.lambdify(qp, J, modules="numpy", cse=True)
+        self.R = sp.lambdify(qvp, R, modules="numpy", cse=True)
+        self.eta_math = sp.lambdify(qp, eta, modules="math", cse=True)
+        self.J_math = sp.lambdify(qp, J, modules="math", cse=True)
+        # everything the constrained right-hand side needs, in one call (floats, math module)
+        self.kkt_math = sp.lambdify([*q, *v, time, *p], [*M, *h, *J, *R, *eta],
+                                    modules="math", cse=True)
