@@ -331,7 +331,7 @@ class NumericModel:
         Example:
             >>> import robodyn as rd
             >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 9.81})
-            >>> num.constraints.residual([0.6, -0.8])
+            >>> num.constraints.residual([0.0, -1.0])
             array([0.])
         """
         if self.system.constraints is None:
