@@ -28,7 +28,7 @@ import sympy as sp
 from ._validate import check_real, check_state
 from .lagrange import t
 
-__all__ = ["NumericModel", "bind_parameters"]
+__all__ = ["NumericModel", "NumericConstraints", "bind_parameters"]
 
 
 def bind_parameters(system, params):
@@ -383,6 +383,22 @@ class NumericModel:
         E = self._fill(self._eval("E", *q.T, *qd.T, 0.0), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
+    @property
+    def constraints(self):
+        """The numeric constraint functions (a NumericConstraints), or None if unconstrained.
+
+        Example:
+            >>> import robodyn as rd
+            >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 9.81})
+            >>> num.constraints.residual([0.0, -1.0])
+            array([0.])
+        """
+        if self.system.constraints is None:
+            return None
+        if getattr(self, "_numeric_constraints", None) is None:
+            self._numeric_constraints = NumericConstraints(self)
+        return self._numeric_constraints
+
     def ode_rhs(self, tau_fn=None):
         """The first-order right-hand side f(t, y), y = (q, q̇), for scipy's solve_ivp.
 
@@ -404,3 +420,277 @@ class NumericModel:
             return rhs(time, y, tau_fn(time, y[:n], y[n:]))
 
         return forced
+
+
+class NumericConstraints:
+    """Numeric Ψ(q), Ψ̇ q̇, η(q), the multipliers and the constrained accelerations.
+
+    Made by ``NumericModel.constraints``. Like NumericModel, every method takes
+    one state or a batch with a leading sample axis. Baumgarte's stabilization
+    replaces the acceleration constraint Ψ q̈ + Ψ̇ q̇ = 0 by
+
+        η̈ + 2 α η̇ + β² η = 0   (holonomic rows, η̇ = Ψ q̇),
+        ċ + 2 α c = 0          (Pfaffian rows, c = Ψ q̇),
+
+    so that a drift away from the constraints decays at the rates α, β (1/s)
+    instead of growing; α = β = 0 is the plain acceleration constraint.
+
+    Example:
+        >>> import robodyn as rd
+        >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 10})
+        >>> qdd, lam = num.constraints.accelerations([0.0, -1.0], [0.0, 0.0])
+        >>> qdd.round(12).tolist(), lam.round(12).tolist()   # hanging at rest: λ = -m g/(2 l)
+        ([0.0, 0.0], [-5.0])
+    """
+
+    def __init__(self, model):
+        self.model = model
+        system = model.system
+        cs = system.constraints
+        self.m, self.n = cs.m, model.n
+        self.kinds = list(cs.kinds)
+        self._holonomic_rows = np.array([k == "holonomic" for k in cs.kinds])
+        self._c = system._cached("compiled constraints", lambda: _CompiledConstraints(system))
+        self._p = model._p
+        p = self._p
+        # single-state versions for the ODE right-hand side and the projection
+        self._eta_math = lambda *q: self._c.eta_math(*q, *p)
+        self._J_math = lambda *q: self._c.J_math(*q, *p)
+
+    def __repr__(self):
+        return f"<NumericConstraints of {self.model.system.name}: {self.m} constraints>"
+
+    # -- the constraint functions ------------------------------------------------------
+    def residual(self, q):
+        """η(q) for each constraint (0 for Pfaffian ones): (m,), or (samples, m)."""
+        (q,), batch, N = self.model._states(q=q)
+        out = NumericModel._fill(self._c.eta(*q.T, *self._p), N, (self.m,))
+        return out if batch else out[0]
+
+    def jacobian(self, q):
+        """Ψ(q): (m, n), or (samples, m, n)."""
+        (q,), batch, N = self.model._states(q=q)
+        out = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
+        return out if batch else out[0]
+
+    def rate_term(self, q, qd):
+        """Ψ̇(q, q̇) q̇: (m,), or (samples, m)."""
+        (q, qd), batch, N = self.model._states(q=q, qd=qd)
+        out = NumericModel._fill(self._c.R(*q.T, *qd.T, *self._p), N, (self.m,))
+        return out if batch else out[0]
+
+    def velocity_residual(self, q, qd):
+        """Ψ(q) q̇, zero along an admissible motion: (m,), or (samples, m)."""
+        (q, qd), batch, N = self.model._states(q=q, qd=qd)
+        J = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
+        out = np.einsum("sij,sj->si", J, qd)
+        return out if batch else out[0]
+
+    # -- dynamics ------------------------------------------------------------------------
+    def accelerations(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """The constrained accelerations q̈ and the multipliers λ.
+
+        λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ f + Ψ̇ q̇ + 2α Ψ q̇ + β² η), f = τ + Q - C q̇ - G,
+        and q̈ = M⁻¹ (f + Ψᵀ λ). Returns (q̈, λ): shapes (n,) and (m,), or with a
+        leading sample axis.
+        """
+        model = self.model
+        if tau is None:
+            tau = np.zeros(self.n)
+        alpha, beta = _check_baumgarte(baumgarte)
+        (q, qd, tau), batch, N = model._states(q=q, qd=qd, tau=tau)
+        p, code = self._p, model._code
+        M = NumericModel._fill(code.M(*q.T, *p), N, (self.n, self.n))
+        h = NumericModel._fill(code.h(*q.T, *qd.T, model._time(t, N), *p), N, (self.n,))
+        J = NumericModel._fill(self._c.J(*q.T, *p), N, (self.m, self.n))
+        gamma = NumericModel._fill(self._c.R(*q.T, *qd.T, *p), N, (self.m,))
+        eta = NumericModel._fill(self._c.eta(*q.T, *p), N, (self.m,))
+        target = -gamma - 2 * alpha * np.einsum("sij,sj->si", J, qd) - beta ** 2 * eta
+        qdd, lam = _solve_constrained(M, tau - h, J, target)
+        return (qdd, lam) if batch else (qdd[0], lam[0])
+
+    def multipliers(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """λ in closed form at the given states: (m,), or (samples, m)."""
+        return self.accelerations(q, qd, tau, t, baumgarte)[1]
+
+    def constraint_forces(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
+        """Ψᵀ λ, the generalized constraint force: (n,), or (samples, n)."""
+        lam = self.multipliers(q, qd, tau, t, baumgarte)
+        J = self.jacobian(q)
+        return np.einsum("...ij,...i->...j", J, lam)
+
+    def ode_rhs(self, tau_fn=None, baumgarte=(0.0, 0.0)):
+        """f(t, y), y = (q, q̇), of the constrained motion with Baumgarte's stabilization."""
+        n, m = self.n, self.m
+        alpha, beta = _check_baumgarte(baumgarte)
+        kkt, p = self._c.kkt_math, self._p
+        nn, mn = n * n, m * n
+        # The hot loop solves the equivalent saddle-point system
+        #   [M  -Ψᵀ] [q̈]   [f     ]
+        #   [Ψ   0 ] [λ] = [target]
+        # in one call: the same q̈ and λ as the closed form, at a third of the cost.
+        K = np.zeros((n + m, n + m))
+        b = np.empty(n + m)
+
+        def rhs(time, y):
+            qd = y[n:]
+            # one generated call gives M, h, Ψ, Ψ̇q̇ and η at this state
+            values = np.array(kkt(*y.tolist(), time, *p), dtype=float)
+            h = values[nn:nn + n]
+            J = values[nn + n:nn + n + mn].reshape(m, n)
+            gamma, eta = values[nn + n + mn:nn + n + mn + m], values[nn + n + mn + m:]
+            b[:n] = -h if tau_fn is None else tau_fn(time, y[:n], qd) - h
+            K[:n, :n] = values[:nn].reshape(n, n)
+            K[n:, :n] = J
+            K[:n, n:] = -J.T
+            b[n:] = -gamma - 2 * alpha * (J @ qd) - beta ** 2 * eta
+            return np.concatenate([qd, np.linalg.solve(K, b)[:n]])
+
+        return rhs
+
+    def project(self, q, qd=None, keep=(), tol=1e-13, max_iter=50):
+        """The nearest state on the constraints: η(q) = 0 and Ψ(q) q̇ = 0.
+
+        Newton's method with minimum-norm steps moves q onto the holonomic
+        constraints; then q̇ is replaced by its nearest admissible velocity.
+        The coordinates listed in `keep` (indices) are held at their given
+        values (and their velocities too), e.g. the crank angle of a linkage.
+        Returns q, or (q, q̇) when qd is given. A state that cannot be brought
+        onto the constraints is a ValueError.
+
+        Example:
+            >>> import robodyn as rd
+            >>> fb = rd.models.four_bar_linkage().numeric(
+            ...     {'l0': 1, 'l1': 0.35, 'l2': 1, 'l3': 0.8, 'm1': 1, 'm2': 1, 'm3': 1, 'g': 9.81})
+            >>> q = fb.constraints.project([1.0, 0.5, 1.5], keep=[0])
+            >>> bool(abs(fb.constraints.residual(q)).max() < 1e-12), float(q[0])
+            (True, 1.0)
+        """
+        name = self.model.system.name
+        q = check_state(q, "q", self.n, name).astype(float).copy()
+        if q.ndim != 1:
+            raise ValueError("project takes a single state q, one number per coordinate")
+        keep = _check_keep(keep, self.n)
+        free = np.array([i for i in range(self.n) if i not in keep])
+        hol = self._holonomic_rows
+        scale = 1.0 + np.max(np.abs(q))
+        for _ in range(max_iter):
+            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+            if eta.size == 0 or np.max(np.abs(eta)) <= tol * scale ** 2:
+                break
+            J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)[hol][:, free]
+            step = np.linalg.lstsq(J, eta, rcond=None)[0]
+            # damped: halve the step until the residual shrinks (a full step from a poor
+            # guess can jump to a far worse configuration)
+            for _ in range(20):
+                trial = q.copy()
+                trial[free] -= step
+                new = np.array(self._eta_math(*trial), dtype=float)[hol]
+                if np.all(np.isfinite(new)) and np.linalg.norm(new) < np.linalg.norm(eta):
+                    break
+                step = step / 2
+            q = trial
+            if not np.all(np.isfinite(q)):
+                break
+        else:
+            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+        if eta.size and not (np.all(np.isfinite(q)) and np.max(np.abs(eta)) <= 1e-9 * scale ** 2):
+            raise ValueError(f"q could not be brought onto the constraints of {name} "
+                             f"(residual {np.max(np.abs(eta)):.3g} after {max_iter} Newton "
+                             "steps): is the configuration reachable, are the constraints "
+                             "consistent?")
+        if qd is None:
+            return q
+        qd = check_state(qd, "qd", self.n, name).astype(float).copy()
+        if qd.ndim != 1:
+            raise ValueError("project takes a single velocity qd, one number per coordinate")
+        J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)
+        c = J @ qd
+        qd[free] -= np.linalg.lstsq(J[:, free], c, rcond=None)[0]
+        left = np.max(np.abs(J @ qd)) if self.m else 0.0
+        if left > 1e-9 * (1.0 + np.max(np.abs(qd))) * (1.0 + np.max(np.abs(J))):
+            raise ValueError(f"qd could not be made admissible for {name} with the "
+                             f"coordinates {sorted(keep)} kept (Ψ q̇ = {left:.3g} is left): "
+                             "keep fewer velocities fixed")
+        return q, qd
+
+
+def _check_baumgarte(baumgarte):
+    """(α, β) as two non-negative floats."""
+    try:
+        alpha, beta = baumgarte
+    except (TypeError, ValueError):
+        raise ValueError(f"baumgarte must be a pair (alpha, beta) of rates in 1/s, "
+                         f"got {baumgarte!r}") from None
+    alpha, beta = check_real(alpha, "baumgarte[0]"), check_real(beta, "baumgarte[1]")
+    if alpha < 0 or beta < 0:
+        raise ValueError(f"baumgarte rates must not be negative, got ({alpha:g}, {beta:g})")
+    return alpha, beta
+
+
+def _check_keep(keep, n):
+    if isinstance(keep, (int, np.integer)) and not isinstance(keep, bool):
+        keep = [keep]
+    try:
+        keep = [int(k) for k in keep]
+    except (TypeError, ValueError):
+        raise TypeError(f"keep must be a list of coordinate indices, got {keep!r}") from None
+    for k in keep:
+        if not 0 <= k < n:
+            raise ValueError(f"keep holds the index {k}, but there are {n} coordinates")
+    return set(keep)
+
+
+def _solve_constrained(M, f, J, target):
+    """q̈ and λ from M q̈ = f + Jᵀ λ and J q̈ = target, batched over the first axis.
+
+    With X = M⁻¹ Jᵀ and u = M⁻¹ f: J (u + X λ) = target, so
+    λ = (J X)⁻¹ (target - J u), which is the closed form of the lecture.
+    """
+    m = J.shape[1]
+    JT = np.swapaxes(J, 1, 2)
+    X = np.linalg.solve(M, np.concatenate([JT, f[..., None]], axis=2))
+    MinvJT, u = X[..., :m], X[..., m]
+    A = J @ MinvJT
+    lam = np.linalg.solve(A, (target - np.einsum("sij,sj->si", J, u))[..., None])[..., 0]
+    qdd = u + np.einsum("sij,sj->si", MinvJT, lam)
+    return qdd, lam
+
+
+class _CompiledConstraints:
+    """The generated constraint functions of one system, parameters as trailing arguments
+    (the same convention as _Compiled), built once and kept on the system."""
+
+    def __init__(self, system):
+        n, cs = system.n, system.constraints
+        q = sp.symbols(f"q0:{n}", real=True)
+        v = sp.symbols(f"v0:{n}", real=True)
+        time = sp.Symbol("time", real=True)
+        p = sp.symbols(f"p0:{len(system.parameters)}", real=True)
+        plain_of = dict(zip(system.velocities, v, strict=True))
+        coords = dict(zip(system.coordinates, q, strict=True))
+        params = dict(zip(system.parameters.values(), p, strict=True))
+
+        def plain(expr):  # q(t), q̇(t) -> plain symbols, t -> time, parameters -> p_k
+            expr = sp.sympify(expr).xreplace(plain_of).xreplace(coords)
+            return expr.xreplace(params).xreplace({t: time})
+
+        # η for holonomic rows; Pfaffian rows have no position-level residual (0)
+        eta = [plain(e) if k == "holonomic" else sp.S.Zero
+               for e, k in zip(cs.expressions, cs.kinds, strict=True)]
+        J = [plain(e) for e in cs.jacobian]
+        R = [plain(e) for e in cs.rate_term]
+        M = [plain(e) for e in system.mass_matrix]
+        C = [plain(e) for e in system.coriolis_matrix]
+        G = [plain(e) for e in system.gravity_vector]
+        Q = [plain(e) for e in system.forces]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
+        qp, qvp = [*q, *p], [*q, *v, *p]
+        self.eta = sp.lambdify(qp, eta, modules="numpy", cse=True)
+        self.J = sp.lambdify(qp, J, modules="numpy", cse=True)
+        self.R = sp.lambdify(qvp, R, modules="numpy", cse=True)
+        self.eta_math = sp.lambdify(qp, eta, modules="math", cse=True)
+        self.J_math = sp.lambdify(qp, J, modules="math", cse=True)
+        # everything the constrained right-hand side needs, in one call (floats, math module)
+        self.kkt_math = sp.lambdify([*q, *v, time, *p], [*M, *h, *J, *R, *eta],
+                                    modules="math", cse=True)
