@@ -499,9 +499,9 @@ class NumericConstraints:
             tau = np.zeros(self.n)
         alpha, beta = _check_baumgarte(baumgarte)
         (q, qd, tau), batch, N = model._states(q=q, qd=qd, tau=tau)
-        p, code = self._p, model._code
-        M = NumericModel._fill(code.M(*q.T, *p), N, (self.n, self.n))
-        h = NumericModel._fill(code.h(*q.T, *qd.T, model._time(t, N), *p), N, (self.n,))
+        p = self._p
+        M = NumericModel._fill(model._eval("M", *q.T), N, (self.n, self.n))
+        h = NumericModel._fill(model._eval("h", *q.T, *qd.T, model._time(t, N)), N, (self.n,))
         J = NumericModel._fill(self._c.J(*q.T, *p), N, (self.m, self.n))
         gamma = NumericModel._fill(self._c.R(*q.T, *qd.T, *p), N, (self.m,))
         eta = NumericModel._fill(self._c.eta(*q.T, *p), N, (self.m,))
