@@ -81,9 +81,30 @@ def _M_mistakes():
     }
 
 
+def _without_theta1(answer):
+    """The answer with sin²θ1 + cos²θ1 = 1 applied, when it still holds θ1 (as an M built
+    from the raw centre-of-mass velocities does); anything else unchanged."""
+    th1, th2 = _arm()[:2]
+    if not isinstance(answer, (sp.MatrixBase, list, tuple)):
+        return answer
+    try:
+        matrix = sp.Matrix(answer)
+        if not matrix.has(th1) or matrix.has(th1.diff(t)):
+            return answer
+        pythagoras = {sp.sin(q)**2: 1 - sp.cos(q)**2 for q in (th1, th2)}
+        return matrix.applyfunc(
+            lambda e: sp.expand(sp.expand(sp.expand_trig(e)).subs(pythagoras)))
+    except Exception:  # not a matrix of formulas: compare says what is wrong with it
+        return answer
+
+
+def _check_M(answer):
+    return compare(_without_theta1(answer), _M_expected(), mistakes=_M_mistakes())
+
+
 register(Exercise(
     lecture="04", name="mass_matrix", title="The mass matrix of the 2R arm",
-    expected=_M_expected, mistakes=_M_mistakes,
+    expected=_M_expected, mistakes=_M_mistakes, check_fn=_check_M,
     hint_text="Write each link's kinetic energy as ½ m_i |v_ci|² + ½ I_i ω_i², with the "
               "centre-of-mass velocities from the positions and ω1 = θ̇1, ω2 = θ̇1 + θ̇2. "
               "Then M_ij = ∂²T/∂θ̇_i∂θ̇_j.",
@@ -199,8 +220,8 @@ def _G_mistakes():
         "the link length l2 where the centre-of-mass distance r2 belongs: link 2's weight "
         "acts at its centre of mass, r2 from joint 2.": G.subs(r2, l2),
         "the centre-of-mass distance r1 where the link length l1 belongs: link 2 hangs from "
-        "joint 2, which is l1 from joint 1, so its weight has the lever arm "
-        "l1 cos θ1 + r2 cos(θ1 + θ2) about joint 1.": G.subs(l1, r1),
+        "joint 2, which is l1 from joint 1, and that sets the lever arm of its weight about "
+        "joint 1.": G.subs(l1, r1),
         "the link length l1 where the centre-of-mass distance r1 belongs: link 1's weight "
         "acts at its centre of mass, r1 from joint 1.": G.subs(r1, l1),
         "joint 1 holds up link 2 as well: the weight of link 2 is missing from G1.":
