@@ -302,8 +302,10 @@ def _rod_mistakes():
                         "with the general equations of motion at r = l/2, I = m l²/12.")
             else:
                 found = len(keys) - k
-                hint = (f"you found {found} of the {len(keys)} misprints; still there: "
-                        + " ".join(f"({i + 1}) {MISPRINTS[key]}" for i, key in enumerate(left)))
+                still = [MISPRINTS[key] for key in left]
+                listed = still[0] if len(still) == 1 else \
+                    " ".join(f"({i + 1}) {text}" for i, text in enumerate(still))
+                hint = f"you found {found} of the {len(keys)} misprints; still there: {listed}"
             mistakes[hint] = _rod_tau(left)
     m2 = _arm()[6]
     mistakes["the terms (1/3) m1 l1² θ̈1 and (1/2) m1 g l1 cos θ1 of τ1 were right: they "
