@@ -30,8 +30,24 @@ def run(path: Path) -> float:
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     elapsed = time.perf_counter() - start
     nb.metadata.pop("widgets", None)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = _merge_streams(cell.outputs)
     nbformat.write(nb, path)
     return elapsed
+
+
+def _merge_streams(outputs):
+    """Join consecutive prints to the same stream: a busy kernel may send one print in
+    pieces, which the book would show as separate blocks (nbval joins them too)."""
+    merged = []
+    for out in outputs:
+        if (out.output_type == "stream" and merged and merged[-1].output_type == "stream"
+                and merged[-1].name == out.name):
+            merged[-1].text += out.text
+        else:
+            merged.append(out)
+    return merged
 
 
 if __name__ == "__main__":

@@ -46,6 +46,9 @@ class Animation:
     def _repr_html_(self):
         return self.to_html()
 
+    def __repr__(self):  # the plain-text form: no memory address in a stored output
+        return f"<Animation: {self.frames} frames at {self.fps:g} frames per second>"
+
 
 def animate_frames(t, points, *, fps=20, title=None, xlim=None, ylim=None, trace=True):
     """Animate a polyline: `points` has shape (samples, n_points, 2), joined in order.
