@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["lagrange", "models", "numeric", "newton_euler", "simulate", "trajectory",
+MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
            "plotting", "animation", "widgets", "checking.registry"]
 
 
