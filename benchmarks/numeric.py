@@ -143,6 +143,10 @@ def free_swing():
     q0, qd0 = [0.3, -0.8], [0.0, 0.0]
     traj = rd.simulate(num, q0, qd0, (0, 10))
     drift = float(np.ptp(traj.energy) / abs(traj.energy[0]))
+    # E0 depends on where V = 0 (here: at joint 1); the potential energy's range over the
+    # swing is a scale that does not
+    potential = num.energy(traj.q, np.zeros_like(traj.qd))
+    drift_range = float(np.ptp(traj.energy) / np.ptp(potential))
     ours = median_time(lambda: rd.simulate(num, q0, qd0, (0, 10)), repeat=5)
     peer = None
     if pin is not None:
@@ -163,6 +167,7 @@ def free_swing():
     row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
     print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift:>10.2e}"
           f"{'':>19}goal <= 1e-9")
+    print(f"  {'  the same over the range of V in the swing':<46} {drift_range:>10.2e}")
 
 
 def widget_update():
