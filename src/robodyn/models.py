@@ -17,7 +17,8 @@ import sympy as sp
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
 
-__all__ = ["spring_mass", "pendulum", "planar_arm"]
+__all__ = ["spring_mass", "pendulum", "planar_arm", "arm_tip", "arm_jacobian",
+           "tip_payload"]
 
 
 def _flag(value, name):
@@ -112,12 +113,42 @@ def _compact_expanded(expanded):
     return min((expanded, factored), key=sp.count_ops)
 
 
-def planar_arm(n=2):
+FRICTION_KINDS = (None, "viscous", "coulomb", "both")
+
+
+def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     """An n-link planar arm of revolute joints in a vertical plane.
 
     Link i has mass m_i, length l_i, its centre of mass at r_i from joint i
     along the link, and inertia I_i about its centre of mass; gravity g acts
     along -y. The joint angles θ_i are relative, θ₁ measured from the +x axis.
+
+    The default, ``planar_arm(n)``, is the ideal arm: no generalized forces.
+    The options add the generalized force ψ = Jᵀ F - (joint friction), so that
+    M q̈ + C q̇ + G = τ + Q with Q = Jᵀ F - d q̇ - F_c s(q̇):
+
+    Args:
+        n: the number of links.
+        friction: None (default), "viscous" (Q_i = -d_i θ̇_i, parameters d1..dn),
+            "coulomb" (Q_i = -F_c,i s(θ̇_i), parameters Fc1..Fcn) or "both".
+            Each joint's friction acts on its own, relative, rate θ̇_i.
+        epsilon: the smoothing of Coulomb friction, a rate in rad/s:
+            s(θ̇) = tanh(θ̇/ε). The true Coulomb law is F_c sign(θ̇), a jump at
+            θ̇ = 0 that an ODE solver can only step across with tiny steps (and
+            that chatters around zero speed); tanh is smooth and, like sign,
+            never adds energy (F_c θ̇ tanh(θ̇/ε) ≥ 0). The price: below about ε
+            the friction is weaker than F_c, so the model cannot hold a joint
+            truly still (stiction); it creeps at a rate of order ε. A smaller
+            ε is more faithful and makes the equations stiffer (smaller time
+            steps). ``epsilon=0`` gives the exact sign(θ̇), for the equations
+            on paper rather than for simulation.
+        tip_force: add a constant force F = (Fx, Fy) applied at the tip (the
+            end of the last link) in the base frame, parameters Fx and Fy; its
+            generalized force is Jᵀ F with J the tip Jacobian (`arm_jacobian`),
+            by virtual work: δW = Fᵀ δp = Fᵀ J δq.
+
+    The parameters are those of the ideal arm (m_i, l_i, r_i, I_i per link,
+    then g), followed by d_i, then Fc_i, then Fx, Fy, as the options add them.
 
     M(q), C(q, q̇) and G(q) are built in closed form, with sums of angles kept
     together (cos(θ₂ + θ₃), never expanded): M from the centre-of-mass Jacobians,
@@ -132,9 +163,19 @@ def planar_arm(n=2):
         I2 + m2*r2**2
         >>> arm.coriolis_matrix[0, 1]
         -l1*m2*r2*(Derivative(theta1(t), t) + Derivative(theta2(t), t))*sin(theta2(t))
+        >>> rd.models.planar_arm(2, friction="both", epsilon=0.01).forces[1]
+        -Fc2*tanh(100*Derivative(theta2(t), t)) - d2*Derivative(theta2(t), t)
     """
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
+    if friction not in FRICTION_KINDS:
+        raise ValueError(f"friction must be one of None, 'viscous', 'coulomb', 'both', "
+                         f"got {friction!r}")
+    _flag(tip_force, "tip_force")
+    if isinstance(epsilon, bool) or not isinstance(epsilon, (int, float, sp.Rational)):
+        raise TypeError(f"epsilon must be a number (a rate in rad/s), got {epsilon!r}")
+    if not epsilon >= 0 or epsilon == float("inf"):
+        raise ValueError(f"epsilon must be zero or a positive finite rate, got {epsilon!r}")
     th = dynamicsymbols(f"theta1:{n + 1}")
     m = sp.symbols(f"m1:{n + 1}", positive=True)
     l = sp.symbols(f"l1:{n + 1}", positive=True)
@@ -155,8 +196,114 @@ def planar_arm(n=2):
     T = (qd.T * M * qd)[0] / 2
     params = [s for i in range(n) for s in (m[i], l[i], r[i], inertia[i])] + [g]
     name = "the planar 1-link arm" if n == 1 else f"the planar {n}-link arm"
-    return LagrangianSystem(th, T, V, parameters=params, name=name,
+    if friction is None and not tip_force:
+        return LagrangianSystem(th, T, V, parameters=params, name=name,
+                                mass_matrix=M, coriolis_matrix=C, gravity_vector=G)
+    Q = sp.zeros(n, 1)
+    if friction in ("viscous", "both"):
+        d = sp.symbols(f"d1:{n + 1}", nonnegative=True)
+        params += list(d)
+        Q -= sp.Matrix([d[i] * qd[i] for i in range(n)])
+    if friction in ("coulomb", "both"):
+        Fc = sp.symbols(f"Fc1:{n + 1}", nonnegative=True)
+        params += list(Fc)
+        eps = sp.nsimplify(epsilon)
+        s = [sp.sign(v) if eps == 0 else sp.tanh(v / eps) for v in qd]
+        Q -= sp.Matrix([Fc[i] * s[i] for i in range(n)])
+    if tip_force:
+        F = sp.Matrix(sp.symbols("Fx Fy", real=True))
+        params += list(F)
+        Q += _tip_jacobian(th, l).T * F
+    extras = {None: [], "viscous": ["viscous friction"], "coulomb": ["Coulomb friction"],
+              "both": ["viscous and Coulomb friction"]}[friction]
+    name += " with " + " and ".join(extras + ["a tip force"] * tip_force)
+    return LagrangianSystem(th, T, V, forces=list(Q), parameters=params, name=name,
                             mass_matrix=M, coriolis_matrix=C, gravity_vector=G)
+
+
+def _arm_symbols(n):
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
+    return dynamicsymbols(f"theta1:{n + 1}"), sp.symbols(f"l1:{n + 1}", positive=True)
+
+
+def _tip_position(th, l):
+    phi = [sum(th[:j + 1]) for j in range(len(th))]
+    return sp.Matrix([sum(l[j] * sp.cos(phi[j]) for j in range(len(th))),
+                      sum(l[j] * sp.sin(phi[j]) for j in range(len(th)))])
+
+
+def _tip_jacobian(th, l):
+    # ∂p/∂θ_a: every link j ≥ a turns with θ_a (the angles are relative)
+    n = len(th)
+    phi = [sum(th[:j + 1]) for j in range(n)]
+    return sp.Matrix(2, n, lambda row, a: sum(
+        (-l[j] * sp.sin(phi[j]) if row == 0 else l[j] * sp.cos(phi[j])) for j in range(a, n)))
+
+
+def arm_tip(n=2):
+    """The tip (end-effector) position p = (x, y) of the planar n-link arm, a 2x1 Matrix.
+
+    The tip is the end of the last link; the symbols are those of `planar_arm(n)`.
+
+    Example:
+        >>> import robodyn as rd
+        >>> rd.models.arm_tip(2)
+        Matrix([
+        [l1*cos(theta1(t)) + l2*cos(theta1(t) + theta2(t))],
+        [l1*sin(theta1(t)) + l2*sin(theta1(t) + theta2(t))]])
+    """
+    return _tip_position(*_arm_symbols(n))
+
+
+def arm_jacobian(n=2):
+    """The tip Jacobian J(q) = ∂p/∂q of the planar n-link arm, a 2 x n Matrix (ṗ = J q̇).
+
+    A tip force F does the virtual work Fᵀ δp = Fᵀ J δq = (Jᵀ F)ᵀ δq, so its
+    generalized force is Jᵀ F (what ``planar_arm(n, tip_force=True)`` adds).
+
+    Example:
+        >>> import robodyn as rd
+        >>> J = rd.models.arm_jacobian(2)
+        >>> J[:, 1].T
+        Matrix([[-l2*sin(theta1(t) + theta2(t)), l2*cos(theta1(t) + theta2(t))]])
+        >>> (J - rd.models.arm_tip(2).jacobian(rd.dynamicsymbols('theta1:3'))).expand()
+        Matrix([
+        [0, 0],
+        [0, 0]])
+    """
+    return _tip_jacobian(*_arm_symbols(n))
+
+
+def tip_payload(params, mass, n=2):
+    """The parameters of the planar arm with a point mass fixed at its tip.
+
+    The payload merges into the last link: its mass m_n grows by `mass`, the
+    centre of mass moves towards the tip and the inertia about the new
+    centre of mass follows from the parallel-axis theorem. Returns a new
+    dict; the other entries are copied.
+
+    Example:
+        >>> p = {'m2': 1.0, 'l2': 0.5, 'r2': 0.25, 'I2': 0.02}
+        >>> {k: round(v, 6) for k, v in tip_payload(p, 1.0).items()}
+        {'m2': 2.0, 'l2': 0.5, 'r2': 0.375, 'I2': 0.05125}
+    """
+    if not isinstance(params, dict):
+        raise TypeError(f"params must be a dict name -> number, got {type(params).__name__}")
+    if isinstance(mass, bool) or not isinstance(mass, (int, float)) or not mass >= 0:
+        raise ValueError(f"mass must be a non-negative number (kg), got {mass!r}")
+    keys = [f"{k}{n}" for k in ("m", "l", "r", "I")]
+    missing = [k for k in keys if k not in params]
+    if missing:
+        raise ValueError(f"params must hold {', '.join(keys)} (link {n}); it lacks "
+                         f"{', '.join(missing)}")
+    m, length, r, inertia = (float(params[k]) for k in keys)
+    total = m + mass
+    centre = (m * r + mass * length) / total
+    out = dict(params)
+    out[keys[0]], out[keys[2]] = total, centre
+    out[keys[3]] = inertia + m * (centre - r) ** 2 + mass * (length - centre) ** 2
+    return out
 
 
 def _arm(l, r, i, j):
