@@ -6,6 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["lagrange", "models", "numeric", "newton_euler", "simulate", "trajectory",
+           "actuators", "control",
            "plotting", "animation", "widgets", "checking.registry"]
 
 
