@@ -67,7 +67,7 @@ def test_motor_torque_and_speed_pass_the_power_through_the_gear():
 
 
 def test_sizing_report_peaks_are_the_maxima_of_the_simulated_signals(arm):
-    ref = rd.trajectory.quintic([-1.0, 0.4], [0.8, 1.3], 1.2)
+    ref = rd.trajectory.quintic([-1.0, 0.4], [0.8, -0.9], 1.2)   # joint 2 turns backwards
     geared = with_rotor_inertia(arm, N, [MOTOR.rotor_inertia] * 2)
     tau = control.computed_torque(geared.numeric(P2), ref, kp=400.0, kd=40.0)
     tr = rd.simulate(geared, [-1.0, 0.4], [0.0, 0.0], (0, 1.5), params=P2, tau=tau)
@@ -82,6 +82,7 @@ def test_sizing_report_peaks_are_the_maxima_of_the_simulated_signals(arm):
     np.testing.assert_array_equal(rep.peak_torque, np.max(np.abs(rep.motor_torque), axis=0))
     np.testing.assert_array_equal(rep.peak_power, np.max(np.abs(rep.power), axis=0))
     assert rep.motor_torque.shape == tr.q.shape and np.all(rep.peak_torque > 0)
+    assert tr.qd[:, 1].min() < -1.0   # the peak is that of |ω_m|, not of ω_m
 
 
 def test_sizing_report_along_a_joint_motion_includes_the_rotors(arm):
