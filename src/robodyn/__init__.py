@@ -10,14 +10,14 @@ Example:
     >>> traj = rd.simulate(pend, [0.2], [0.0], (0, 1), params={'m': 1, 'l': 1, 'g': 9.81})
 """
 
-from . import checking, models, trajectory
+from . import actuators, checking, control, models, trajectory
 from .lagrange import Derivation, LagrangianSystem, dynamicsymbols, t
 from .numeric import NumericModel
 from .simulate import TorqueBreakdown, Trajectory, simulate, torque_breakdown
 
 __all__ = ["LagrangianSystem", "Derivation", "NumericModel", "Trajectory", "simulate",
            "models", "checking", "dynamicsymbols", "t", "plotting", "widgets", "animation",
-           "trajectory", "torque_breakdown", "TorqueBreakdown"]
+           "trajectory", "torque_breakdown", "TorqueBreakdown", "actuators", "control"]
 
 __version__ = "0.1.0"
 

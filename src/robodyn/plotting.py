@@ -18,7 +18,7 @@ import numpy as np
 import sympy as sp
 
 __all__ = ["plot_time_series", "plot_energy", "plot_phase", "plot_torque_breakdown",
-           "plot_arm", "coordinate_label", "chain_points", "arm_points"]
+           "plot_arm", "coordinate_label", "chain_points", "arm_points", "plot_tracking_error"]
 
 
 def coordinate_label(name, order=0):
@@ -254,3 +254,56 @@ def plot_arm(traj, snapshots=6, ax=None):
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     return ax
+
+
+def plot_tracking_error(runs, reference, expected=None, axes=None):
+    """One panel per joint: the tracking error e = q_d - q of one or more simulated runs.
+
+    Args:
+        runs: {label: Trajectory}, e.g. one run per controller.
+        reference: the motion the runs track, reference(t) -> (q_d, q̇_d, q̈_d).
+        expected: optional (t, e) with e of shape (samples, n), e.g. the solution
+            of ë + K_d ė + K_p e = 0 (rd.control.error_dynamics), drawn dotted.
+        axes: n Axes to draw on, or None for a new figure.
+
+    Example:
+        >>> import robodyn as rd
+        >>> from robodyn import control
+        >>> p = {'m': 1.0, 'l': 1.0, 'g': 9.81}
+        >>> ref = rd.trajectory.quintic([0.0], [1.0], 1.0)
+        >>> tau = control.pd_gravity(rd.models.pendulum().numeric(p), ref, 100.0, 20.0)
+        >>> tr = rd.simulate(rd.models.pendulum(), [0.0], [0.0], (0, 1.5), params=p, tau=tau)
+        >>> len(rd.plotting.plot_tracking_error({'PD + gravity': tr}, ref))
+        1
+    """
+    from .control import tracking_error
+
+    if not isinstance(runs, dict) or not runs:
+        raise TypeError(f"runs must be a non-empty dict label -> Trajectory, got {runs!r}")
+    first = next(iter(runs.values()))
+    _check_trajectory(first)
+    n = first.q.shape[1]
+    if axes is None:
+        _, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.2), layout="constrained",
+                               squeeze=False, sharex=True)
+        axes = list(axes[0])
+    elif len(axes) != n:
+        raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
+    for k, (label, traj) in enumerate(runs.items()):
+        _check_trajectory(traj)
+        e, _ = tracking_error(traj, reference)
+        for j, ax in enumerate(axes):
+            ax.plot(traj.t, e[:, j], color=f"C{k}", label=label)
+    if expected is not None:
+        t_exp, e_exp = expected
+        e_exp = np.asarray(e_exp, dtype=float).reshape(len(t_exp), n)
+        for j, ax in enumerate(axes):
+            ax.plot(t_exp, e_exp[:, j], "k:", lw=2, label="$\\ddot e + K_d \\dot e + K_p e = 0$")
+    for j, ax in enumerate(axes):
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_title(f"joint {j + 1} ({coordinate_label(first.coordinates[j])})")
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel("error $q_d - q$ [rad]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="best")
+    return axes
