@@ -22,7 +22,8 @@ from .compare import Feedback, compare
 __all__ = ["Exercise", "exercises", "register", "all_exercises"]
 
 _REGISTRY: dict[str, dict[str, Exercise]] = {}
-_LECTURE_MODULES = {"01": "lecture01", "02": "lecture02", "03": "lecture03"}
+_LECTURE_MODULES = {"01": "lecture01", "02": "lecture02", "03": "lecture03",
+                     "06": "lecture06"}
 
 
 @dataclass
