@@ -6,6 +6,7 @@ parts:
       - file: lectures/01_why_dynamics
       - file: lectures/02_one_dof_systems
       - file: lectures/03_pendulum
+      - file: lectures/06_real_robot
   - caption: Reference
     chapters:
       - file: book/notation

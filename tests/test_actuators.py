@@ -94,6 +94,10 @@ def test_sizing_report_along_a_joint_motion_includes_the_rotors(arm):
     np.testing.assert_allclose(rep.joint_torque, bare + N ** 2 * MOTOR.rotor_inertia * qdd,
                                rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(rep.motor_speed, N * qd)
+    geared = with_rotor_inertia(arm, N, [MOTOR.rotor_inertia] * 2).numeric(P2)
+    np.testing.assert_allclose(rep.joint_torque, geared.inverse_dynamics(q, qd, qdd),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(rep.motor_torque, rep.joint_torque / N, rtol=1e-15)
 
 
 def test_sizing_report_passes_and_fails_per_check(arm):

@@ -307,13 +307,16 @@ def sizing_report(system, motion, gear_ratios, motors, t=None, params=None):
     if len(motors) != n:
         raise ValueError(f"motors has {len(motors)} entries but {system.name} has {n} joints")
     N = _per_joint(gear_ratios, "gear_ratios", n, system.name, positive=True)
-    geared = with_rotor_inertia(system, N, [m.rotor_inertia for m in motors])
-    breakdown = torque_breakdown(geared, motion, t=t, params=params)
-    tau = breakdown.total
+    reflected = N ** 2 * np.array([m.rotor_inertia for m in motors])
+    # the geared model differs from `system` only by diag(N² J_m) in M (with_rotor_inertia):
+    # its torques are those of `system` plus N² J_m q̈, with no new model to generate
+    breakdown = torque_breakdown(system, motion, t=t, params=params)
     if isinstance(motion, Trajectory):
-        qd = motion.qd
+        qd, qdd = motion.qd, motion.qdd
     else:
-        qd = np.asarray(motion(breakdown.t)[1], dtype=float).reshape(tau.shape)
+        _, qd, qdd = (np.asarray(v, dtype=float).reshape(breakdown.total.shape)
+                      for v in motion(breakdown.t))
+    tau = breakdown.total + reflected * qdd
     return SizingReport(t=breakdown.t, joint_torque=tau, motor_torque=tau / N,
                         motor_speed=qd * N, power=tau * qd, gear_ratios=N, motors=list(motors),
                         coordinates=breakdown.coordinates)

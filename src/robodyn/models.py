@@ -139,9 +139,11 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
             never adds energy (F_c θ̇ tanh(θ̇/ε) ≥ 0). The price: below about ε
             the friction is weaker than F_c, so the model cannot hold a joint
             truly still (stiction); it creeps at a rate of order ε. A smaller
-            ε is more faithful and makes the equations stiffer (smaller time
-            steps). ``epsilon=0`` gives the exact sign(θ̇), for the equations
-            on paper rather than for simulation.
+            ε is more faithful and makes the equations stiffer (the slope F_c/ε
+            at zero speed): an explicit solver then needs tiny steps, so pass
+            ``method="LSODA"`` (or "Radau") to rd.simulate. ``epsilon=0`` gives
+            the exact sign(θ̇), for the equations on paper rather than for
+            simulation.
         tip_force: add a constant force F = (Fx, Fy) applied at the tip (the
             end of the last link) in the base frame, parameters Fx and Fy; its
             generalized force is Jᵀ F with J the tip Jacobian (`arm_jacobian`),
