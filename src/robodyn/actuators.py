@@ -218,6 +218,17 @@ class SizingReport:
         gear_ratios: N per joint; motors: the Motor per joint.
         checks: {"peak torque" | "RMS torque" | "speed" | "power": (n,) bools}.
         passed: (n,) bools, every check of the joint passed.
+
+    Example:
+        >>> import numpy as np, robodyn as rd
+        >>> from robodyn.actuators import Motor, sizing_report
+        >>> rep = sizing_report(rd.models.pendulum(), rd.trajectory.quintic([0.0], [1.0], 1.0),
+        ...                     10, Motor("M", 1e-5, 0.2, 0.6, 400.0, 100.0),
+        ...                     t=np.linspace(0, 1, 101), params={'m': 1, 'l': 0.5, 'g': 9.81})
+        >>> rep.checks["RMS torque"].tolist(), rep.passed.tolist()   # too little gear
+        ([False], [False])
+        >>> print(rep.summary().splitlines()[0])
+        theta: N = 10, motor 'M': FAIL
     """
 
     t: np.ndarray

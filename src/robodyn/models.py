@@ -144,8 +144,9 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
             ``method="LSODA"`` (or "Radau") to rd.simulate. ``epsilon=0`` gives
             the exact sign(θ̇), for the equations on paper rather than for
             simulation.
-        tip_force: add a constant force F = (Fx, Fy) applied at the tip (the
-            end of the last link) in the base frame, parameters Fx and Fy; its
+        tip_force: add a constant force F = (Fx, Fy) that the environment
+            applies to the tip (the end of the last link), in base-frame
+            components, parameters Fx and Fy; its
             generalized force is Jᵀ F with J the tip Jacobian (`arm_jacobian`),
             by virtual work: δW = Fᵀ δp = Fᵀ J δq.
 
