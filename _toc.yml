@@ -8,6 +8,7 @@ parts:
       - file: lectures/03_pendulum
       - file: lectures/04_two_link_arm
       - file: lectures/05_constrained_pendulum
+      - file: lectures/06_real_robot
   - caption: Reference
     chapters:
       - file: book/notation

@@ -10,7 +10,7 @@ Example:
     >>> traj = rd.simulate(pend, [0.2], [0.0], (0, 1), params={'m': 1, 'l': 1, 'g': 9.81})
 """
 
-from . import checking, constraints, models, newton_euler, trajectory
+from . import actuators, checking, constraints, control, models, newton_euler, trajectory
 from .lagrange import Derivation, LagrangianSystem, dynamicsymbols, t
 from .numeric import NumericModel
 from .simulate import TorqueBreakdown, Trajectory, simulate, torque_breakdown
@@ -18,7 +18,7 @@ from .simulate import TorqueBreakdown, Trajectory, simulate, torque_breakdown
 __all__ = ["LagrangianSystem", "Derivation", "NumericModel", "Trajectory", "simulate",
            "TorqueBreakdown", "torque_breakdown", "dynamicsymbols", "t",
            "models", "checking", "constraints", "newton_euler", "trajectory",
-           "plotting", "animation", "widgets"]
+           "actuators", "control", "plotting", "animation", "widgets"]
 
 __version__ = "0.1.0"
 

@@ -23,7 +23,7 @@ __all__ = ["Exercise", "exercises", "register", "all_exercises"]
 
 _REGISTRY: dict[str, dict[str, Exercise]] = {}
 _LECTURE_MODULES = {"01": "lecture01", "02": "lecture02", "03": "lecture03", "04": "lecture04",
-                    "05": "lecture05"}
+                    "05": "lecture05", "06": "lecture06"}
 
 
 @dataclass
