@@ -33,7 +33,9 @@ def fails(answer, expected, **kw):
     fb = compare(answer, expected, **kw)
     assert isinstance(fb, Feedback)
     assert fb.passed is False, f"{answer!r} passed against {expected!r}"
-    assert fb.status in ("incorrect", "invalid", "not attempted") and fb.score == 0.0
+    assert fb.status in ("incorrect", "invalid", "not attempted") and 0.0 <= fb.score < 1.0
+    if not isinstance(expected, sp.MatrixBase) or fb.status != "incorrect":
+        assert fb.score == 0.0
     assert not bool(fb)
     assert_no_leak(fb.message, expected)
     return fb
@@ -131,6 +133,7 @@ def test_wrong_entry_is_located():
     wrong[1, 0] = m * l ** 2 * (1 - sp.cos(q2))
     fb = fails(wrong, ARM_M)
     assert fb.diagnosis == "entries" and "1 of 4" in fb.message and "(2, 1)" in fb.message
+    assert fb.score == 0.75 and "Score: 3/4" in fb.message
     wrong_g = sp.Matrix([G_VEC[0], m * g * l * sp.sin(q1 + q2)])
     fb = fails(wrong_g, G_VEC)
     assert "row 2" in fb.message and "row 1" not in fb.message

@@ -184,7 +184,8 @@ def test_acceleration_listed_mistakes_fail_with_their_hint(hint, wrong):
     ((I + m * r ** 2) * alpha + g, "depends on g"),
     ((I + m * r ** 2) * alpha / 2, "½"),
     ((I + m * r ** 2) * alpha + m * r * TH.diff(rd.t) ** 2, "angular velocity"),
-    ((I + 2 * m * r ** 2) * alpha, "differs"),
+    ((I + 2 * m * r ** 2) * alpha, "counted twice"),
+    ((I + m * r ** 2 / 3) * alpha, "differs"),
     ((I + m * r ** 2) * alpha * 1.0001, "differs"),                # near misses
     ((I + m * r ** 2) * (alpha + 1e-3), "differs"),
     (-(I + m * r ** 2) * alpha, "sign"),

@@ -2,8 +2,23 @@
 
 `compare` evaluates both at random admissible points: parameters (plain
 symbols, or symbols declared positive) get positive values, coordinates,
-their rates and symbols declared only real get values of either sign. It never
-raises: whatever it is given, it returns a `Feedback`.
+their rates and symbols declared only real get values of either sign. The
+evaluation is vectorized over the points by a small numpy tree walker (no code
+generation, so it costs microseconds per operation), answers larger than
+`MAX_NODES` operations are refused before any symbolic work, and a fallback
+through sympy's evalf runs under a time budget: every check returns in well
+under a second, whatever it is given. It never raises: it returns a `Feedback`.
+
+When the answer is wrong, the feedback names the mistake where it can tell,
+first from the exercise's own list of known mistakes, then from generic ones
+built from the expected answer: the overall sign, a factor 2 or ½, a transposed
+matrix, the sign of the gravity terms (symbol ``g``), a missing damping term or
+its sign (``c``, ``c1``, ``b``...), sin for cos, the small-angle form, one
+symbol where another belongs (``l1`` where ``r1`` belongs), the inertia about the
+wrong point (``I`` vs ``I + m r²``), the velocity-product (Coriolis and
+centripetal) terms dropped, halved or doubled, and, entry by entry for a
+matrix, which entries are off and how (with a score). A message never shows the
+expected answer.
 
 Example:
     >>> import sympy as sp
@@ -19,6 +34,8 @@ from __future__ import annotations
 
 import html
 import random
+import re
+import time
 import warnings
 from dataclasses import dataclass
 
@@ -26,7 +43,14 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-__all__ = ["Feedback", "compare", "NOT_ATTEMPTED"]
+__all__ = ["Feedback", "compare", "NOT_ATTEMPTED", "MAX_NODES", "MAX_ENTRIES"]
+
+MAX_NODES = 20000
+"""Answers with more operations than this (all entries together) are refused as too large."""
+MAX_ENTRIES = 400
+"""Vectors and matrices with more entries than this are refused as too large."""
+TIME_BUDGET = 0.4
+"""Seconds the slow (evalf) evaluation path may take before the check gives up."""
 
 
 class _NotAttempted:
@@ -44,12 +68,14 @@ class Feedback:
     """The outcome of a check: `passed`, a plain `message`, and the `status`.
 
     `status` is one of "correct", "incorrect", "not attempted", "invalid"; `score`
-    is the fraction of parts right (1.0 or 0.0 for a one-part exercise).
+    is the fraction of parts right (1.0 or 0.0 for a one-part exercise, the
+    fraction of entries right for a vector or a matrix); `diagnosis` names the
+    mistake found (None when there is none to name).
 
     Example:
         >>> fb = Feedback(True, "Correct.")
-        >>> bool(fb), fb.status
-        (True, 'correct')
+        >>> bool(fb), fb.status, fb.score
+        (True, 'correct', 1.0)
     """
 
     passed: bool
@@ -80,6 +106,18 @@ class Feedback:
             self.status, "&#10008; Not yet")
         return (f'<div style="border-left:4px solid {colour};padding:4px 10px;">'
                 f'<b style="color:{colour}">{mark}</b> {html.escape(self.message)}</div>')
+
+
+class _TooLarge(Exception):
+    pass
+
+
+class _Unsupported(Exception):
+    pass
+
+
+class _TooSlow(Exception):
+    pass
 
 
 def _fail(message, status="incorrect", diagnosis=None):
@@ -133,6 +171,32 @@ def _as_sympy(value, what):
     return value, None
 
 
+def _count_entries(value, limit):
+    """How many leaves a nested list/tuple holds, counting no further than `limit` + 1."""
+    count, stack = 0, [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, (list, tuple)):
+            stack.extend(item)
+            count += not item  # an empty list still counts, so [[]] * 10**6 is bounded
+        else:
+            count += 1
+        if count > limit:
+            break
+    return count
+
+
+def _count_nodes(obj, limit):
+    """The number of nodes of a sympy expression or Matrix, counting no further than `limit`+1."""
+    count = 0
+    for root in (obj if isinstance(obj, sp.MatrixBase) else [obj]):
+        for _ in sp.preorder_traversal(root):
+            count += 1
+            if count > limit:
+                return count
+    return count
+
+
 def _shape(obj):
     return obj.shape if isinstance(obj, sp.MatrixBase) else ()
 
@@ -148,44 +212,310 @@ def _describe_shape(shape):
     return f"a {rows}x{cols} matrix"
 
 
+def _entries(obj):
+    return list(obj) if isinstance(obj, sp.MatrixBase) else [obj]
+
+
 def _unknowns(obj):
     """The free symbols and the functions of time (coordinates and their derivatives)."""
-    symbols = set(obj.free_symbols)
-    funcs = set(obj.atoms(AppliedUndef)) | set(obj.atoms(sp.Derivative))
+    symbols, funcs = set(), set()
+    for e in _entries(obj):
+        symbols |= e.free_symbols
+        funcs |= set(e.atoms(AppliedUndef)) | set(e.atoms(sp.Derivative))
     return symbols, funcs
 
 
-def _random_point(symbols, funcs, rng):
-    """Admissible random values: positive for parameters, any sign for coordinates."""
-    point = {}
-    for s in symbols:
+# -- vectorized numeric evaluation ------------------------------------------------------------
+
+_UNARY = {sp.sin: np.sin, sp.cos: np.cos, sp.tan: np.tan, sp.exp: np.exp, sp.log: np.log,
+          sp.sinh: np.sinh, sp.cosh: np.cosh, sp.tanh: np.tanh, sp.asin: np.arcsin,
+          sp.acos: np.arccos, sp.atan: np.arctan, sp.asinh: np.arcsinh, sp.acosh: np.arccosh,
+          sp.atanh: np.arctanh, sp.conjugate: np.conj,
+          sp.sec: lambda x: 1 / np.cos(x), sp.csc: lambda x: 1 / np.sin(x),
+          sp.cot: lambda x: 1 / np.tan(x),
+          sp.Abs: lambda x: np.abs(x).astype(complex), sp.re: lambda x: x.real + 0j,
+          sp.im: lambda x: x.imag + 0j, sp.sign: lambda x: np.sign(x.real) + 0j,
+          sp.floor: lambda x: np.floor(x.real) + 0j,
+          sp.ceiling: lambda x: np.ceil(x.real) + 0j}
+
+
+def _constant(node):
+    try:
+        return complex(node)
+    except OverflowError:  # an integer too large for a float
+        return complex(float("inf") if node > 0 else -float("inf"))
+
+
+def _apply(node, args):
+    func = node.func
+    if func is sp.Add:
+        return sum(args[1:], args[0])
+    if func is sp.Mul:
+        out = args[0]
+        for a in args[1:]:
+            out = out * a
+        return out
+    if func is sp.Pow:
+        return np.power(args[0], args[1])
+    if func in _UNARY and len(args) == 1:
+        return _UNARY[func](args[0])
+    if func is sp.atan2:
+        return np.arctan2(args[0].real, args[1].real) + 0j
+    if func in (sp.Max, sp.Min):
+        pick = np.maximum if func is sp.Max else np.minimum
+        return pick.reduce([a.real for a in args]) + 0j
+    raise _Unsupported(type(node).__name__)
+
+
+def _numeric(roots, env, n):
+    """Values of the sympy expressions `roots` at n points, as an (n, len(roots)) complex array.
+
+    `env` maps the leaves (symbols, q(t), its derivatives) to arrays of n values; shared
+    subexpressions are evaluated once; no recursion, so deep trees are fine.
+    """
+    memo = {}
+    with np.errstate(all="ignore"):
+        for root in roots:
+            stack = [(root, False)]
+            while stack:
+                node, ready = stack.pop()
+                if node in memo:
+                    continue
+                if node in env:
+                    memo[node] = env[node]
+                elif isinstance(node, (sp.Number, sp.NumberSymbol)) or node is sp.I:
+                    memo[node] = np.full(n, _constant(node))
+                elif isinstance(node, (sp.Symbol, sp.Derivative, AppliedUndef)) or not node.args:
+                    raise _Unsupported(type(node).__name__)
+                elif not ready:
+                    stack.append((node, True))
+                    stack.extend((a, False) for a in node.args if a not in memo)
+                else:
+                    memo[node] = np.asarray(_apply(node, [memo[a] for a in node.args]),
+                                            dtype=complex) * np.ones(n)
+        return np.stack([memo[r] for r in roots], axis=1)
+
+
+def _numeric_slow(roots, env, n, deadline):
+    """The same values through sympy's evalf, one point at a time, within the time budget."""
+    out = np.empty((n, len(roots)), dtype=complex)
+    for k in range(n):
+        subs = {leaf: sp.Float(values[k].real, 17) for leaf, values in env.items()}
+        for j, root in enumerate(roots):
+            if time.perf_counter() > deadline:
+                raise _TooSlow
+            value = sp.N(root.xreplace(subs), 17)
+            try:
+                out[k, j] = complex(value)
+            except (TypeError, ValueError):
+                out[k, j] = complex("nan")
+    return out
+
+
+class _Points:
+    """Random admissible points and the evaluation of expressions there."""
+
+    def __init__(self, symbols, funcs, n, seed, deadline):
+        rng = random.Random(seed)
+        self.n, self.deadline = n, deadline
+        self.env = {}
+        for s in sorted(symbols, key=str):
+            self.env[s] = self.draw(s, rng)
+        for f in sorted(funcs, key=str):
+            self.env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
+                                    for _ in range(n)], dtype=complex)
+        self.rng = rng
+
+    def draw(self, s, rng=None):
+        rng = rng or self.rng
         if s.is_positive or s.is_nonnegative or s.is_real is None:
-            point[s] = sp.Float(rng.uniform(0.6, 2.2))
+            values = [rng.uniform(0.6, 2.2) for _ in range(self.n)]
         else:
-            point[s] = sp.Float(rng.choice([-1, 1]) * rng.uniform(0.3, 2.0))
-    return point, {f: sp.Float(rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)) for f in funcs}
+            values = [rng.choice([-1, 1]) * rng.uniform(0.3, 2.0) for _ in range(self.n)]
+        return np.array(values, dtype=complex)
+
+    def fast_values(self, obj, env=None):
+        return _numeric(_entries(obj), self.env if env is None else env, self.n)
+
+    def values(self, obj, env=None):
+        env = self.env if env is None else env
+        roots = _entries(obj)
+        try:
+            return _numeric(roots, env, self.n)
+        except _Unsupported:
+            return _numeric_slow(roots, env, self.n, self.deadline)
 
 
-def _evaluate(obj, point, fpoint):
-    """A numpy array of the values of obj at the point (complex if it goes complex)."""
-    # derivatives first (highest order first), so q(t) inside them is not replaced early
-    derivs = sorted((f for f in fpoint if isinstance(f, sp.Derivative)),
-                    key=lambda d: -d.derivative_count)
-    expr = obj
-    for d in derivs:
-        expr = expr.xreplace({d: fpoint[d]})
-    expr = expr.xreplace({f: v for f, v in fpoint.items() if not isinstance(f, sp.Derivative)})
-    expr = expr.xreplace(point)
-    entries = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
-    return np.array([complex(sp.N(e, 17)) for e in entries])
+def _close(a, b, rtol):
+    """Whether a and b (arrays of shape (points, entries)) agree, entry by entry."""
+    scale = np.max(np.abs(b), axis=0) if b.size else np.zeros(0)
+    floor = 1e-9 * (np.max(scale) if scale.size else 0.0) + 1e-12
+    return bool(np.all(np.abs(a - b) <= rtol * np.maximum(scale, floor) + 1e-12))
 
 
-def _close(a, b, scale, rtol):
-    return np.all(np.abs(a - b) <= rtol * scale + 1e-12)
+def _entry_close(a, b, rtol):
+    """Per entry: whether the entry of a agrees with that of b at every point."""
+    scale = np.max(np.abs(b), axis=0)
+    floor = 1e-9 * (np.max(scale) if scale.size else 0.0) + 1e-12
+    return np.all(np.abs(a - b) <= rtol * np.maximum(scale, floor) + 1e-12, axis=0)
 
 
-def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, samples=6, seed=0,
-            what="your answer"):
+# -- the generic mistakes, built from the expected answer -----------------------------------
+
+_DAMPING = re.compile(r"^(c|b|d)(_?\w*\d+)?$")
+_FAMILY = re.compile(r"^([A-Za-z]+?)_?(\d+)$")
+_ROLES = {"r": "the centre-of-mass distance", "l": "the link length", "L": "the link length",
+          "m": "the mass", "I": "the inertia"}
+
+
+def _swap_message(wrong, right):
+    """'l1 appears where r1 belongs', with the roles of the symbols when they are known."""
+    def role(name):
+        match = _FAMILY.match(name)
+        key = match.group(1) if match else name
+        return f"{_ROLES[key]} {name}" if key in _ROLES else name
+    return f"{role(wrong)} appears where {role(right)} belongs."
+
+
+def _trig_swap(expr):
+    return expr.replace(lambda e: isinstance(e, (sp.sin, sp.cos)),
+                        lambda e: (sp.cos if isinstance(e, sp.sin) else sp.sin)(e.args[0]))
+
+
+def _small_angle(expr, second_order):
+    def cos_form(u):
+        return 1 - u ** 2 / 2 if second_order else sp.S.One
+    return expr.replace(lambda e: isinstance(e, (sp.sin, sp.cos, sp.tan)),
+                        lambda e: cos_form(e.args[0]) if isinstance(e, sp.cos) else e.args[0])
+
+
+def _generic_mistakes(exp, points, known):
+    """Yield (diagnosis, message, values) for the usual wrong versions of `exp`.
+
+    `values` is the wrong expression (evaluated by the caller, on the fast path only) or
+    its values already.
+    """
+    fast = points.fast_values
+    entries = _entries(exp)
+    times = {a for e in entries for f in e.atoms(AppliedUndef) for a in f.args}
+    symbols = {s.name: s for e in entries for s in e.free_symbols if s not in times}
+    every = dict(symbols)
+    every.update({s.name: s for s in known if s not in times})
+
+    def xr(rule):
+        return exp.xreplace(rule) if not isinstance(exp, sp.MatrixBase) else \
+            exp.applyfunc(lambda e: e.xreplace(rule))
+
+    if "g" in symbols:
+        g = symbols["g"]
+        yield ("gravity sign", "the gravity terms have the wrong sign: check the sign of V in "
+               "L = T − V, and which way gravity pulls.", xr({g: -g}))
+        yield ("gravity missing", "the gravity terms are missing.", xr({g: 0}))
+    damping = [s for name, s in symbols.items() if _DAMPING.match(name)]
+    if damping:
+        yield ("damping sign", "the damping term has the wrong sign: a damper's force opposes "
+               "the velocity, and it enters as the generalized force Q = −c q̇ on the "
+               "right-hand side.", xr({c: -c for c in damping}))
+        yield ("damping missing", "the damping term is missing: it enters as the generalized "
+               "force Q = −c q̇.", xr({c: 0 for c in damping}))
+    entries = _entries(exp)
+    if any(e.has(sp.sin, sp.cos) for e in entries):
+        yield ("sin for cos", "sin and cos are swapped: check from which line the angle is "
+               "measured.", _map(exp, _trig_swap))
+        for order in (False, True):
+            yield ("small angle", "that is the small-angle approximation (sin θ ≈ θ, "
+                   "cos θ ≈ 1); the exercise asks for the exact form.",
+                   _map(exp, lambda e, o=order: _small_angle(e, o)))
+    # the inertia about the wrong point: I_i without (or with an extra) m_i r_i²
+    for name, inertia in symbols.items():
+        match = _FAMILY.match(name) if name != "I" else None
+        if name != "I" and not (match and match.group(1) == "I"):
+            continue
+        index = match.group(2) if match else ""
+        mass, dist = every.get(f"m{index}"), every.get(f"r{index}")
+        if mass is None or dist is None:
+            continue
+        yield ("inertia point", "the inertia is taken about the wrong point: "
+               f"{name} is the inertia about the centre of mass, and the inertia about the "
+               "joint adds the mass times the squared distance (parallel-axis theorem).",
+               xr({inertia: inertia - mass * dist**2}))
+        yield ("inertia point", "the inertia is taken about the wrong point: the "
+               f"parallel-axis term is counted twice ({name} is already the inertia about the "
+               "centre of mass, and the mass times the squared distance is added once).",
+               xr({inertia: inertia + mass * dist**2}))
+    # one family of symbols where another belongs (l1, l2 for r1, r2), then single swaps
+    families = {}
+    for name, s in every.items():
+        match = _FAMILY.match(name)
+        if match:
+            families.setdefault(match.group(1), {})[match.group(2)] = s
+    for right_key, right in families.items():
+        for wrong_key, wrong in families.items():
+            common = [k for k in right if k in wrong and right[k].name in symbols]
+            if wrong_key == right_key or len(common) < 2:
+                continue
+            k = common[0]
+            yield ("swapped symbols", _swap_message(wrong[k].name, right[k].name)[:-1]
+                   + f", and likewise for the other links ({wrong_key} for {right_key}).",
+                   xr({right[k]: wrong[k] for k in common}))
+    count = 0
+    for right in sorted(symbols):
+        for wrong in sorted(every):
+            if wrong == right or count >= 80:
+                continue
+            count += 1
+            yield ("swapped symbols", _swap_message(wrong, right),
+                   xr({symbols[right]: every[wrong]}))
+    # the velocity-product terms (Coriolis, centripetal): rates scaled by s, f(s) quadratic
+    rates = [f for f in points.env if isinstance(f, sp.Derivative) and f.derivative_count == 1
+             and any(e.has(f) for e in entries)]
+    if rates:
+        def scaled(factor):
+            env = dict(points.env)
+            for f in rates:
+                env[f] = points.env[f] * factor
+            return fast(exp, env)
+        plus, zero, minus = scaled(1), scaled(0), scaled(-1)
+        quadratic = (plus - 2 * zero + minus) / 2
+        if np.max(np.abs(quadratic)) > 1e-9 * max(np.max(np.abs(plus)), 1e-300):
+            for factor, words in [(0, "are missing"), (0.5, "are half what they should be"),
+                                  (2, "are twice what they should be")]:
+                yield ("coriolis", "the Coriolis and centripetal terms (the products of the "
+                       f"rates, q̇_i q̇_j) {words}.", plus - (1 - factor) * quadratic)
+
+
+def _map(obj, fn):
+    return obj.applyfunc(fn) if isinstance(obj, sp.MatrixBase) else fn(obj)
+
+
+def _entry_details(a_vals, e_vals, shape, rtol):
+    """Which entries of a matrix are off, and how ('(1, 2): the wrong sign')."""
+    rows, cols = shape
+    ok = _entry_close(a_vals, e_vals, rtol)
+    details = []
+    for k in np.nonzero(~ok)[0]:
+        i, j = divmod(int(k), cols)
+        where = f"row {i + 1}" if cols == 1 else f"({i + 1}, {j + 1})"
+        a, e = a_vals[:, k:k + 1], e_vals[:, k:k + 1]
+        how = None
+        if np.max(np.abs(e)) > 0:
+            for factor, words in [(-1, "the wrong sign"), (0.5, "half the right value"),
+                                  (2, "twice the right value"), (0, "zero, but it should not be")]:
+                if _close(a, factor * e, rtol):
+                    how = words
+                    break
+        if how is None and rows == cols and i != j:
+            partner = j * cols + i
+            if _close(a, e_vals[:, partner:partner + 1], rtol) and not _close(a, e, rtol):
+                how = "it belongs at the transposed place"
+        details.append(f"{where}: {how}" if how else where)
+    return int(np.sum(ok)), details
+
+
+# -- compare -------------------------------------------------------------------------------------
+
+def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, samples=8, seed=0,
+            what="your answer", symbols=None):
     """Check `answer` against `expected` by evaluation at random admissible points.
 
     Args:
@@ -200,6 +530,9 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
         samples: number of random points.
         seed: the random points are fixed by it, so feedback is reproducible.
         what: how the answer is called in messages.
+        symbols: the symbols the exercise knows (Symbols or names) besides those of
+            `expected` and `mistakes`; an answer may use them (and then is compared
+            as usual); any other symbol that changes the value is reported as unknown.
 
     Returns:
         a Feedback; never raises.
@@ -212,15 +545,16 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
         True
     """
     try:
-        return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what)
+        return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, str(what),
+                        symbols)
     except Exception as exc:  # the checker answers; it does not raise at a student
         cap = str(what)[:1].upper() + str(what)[1:]
-        return _fail(f"{cap} could not be checked ({type(exc).__name__}: {exc}). "
-                     "Write it as a sympy formula in the exercise's symbols.", status="invalid")
+        return _fail(f"{cap} could not be checked ({type(exc).__name__}). Write it as a sympy "
+                     "formula in the exercise's symbols.", status="invalid")
 
 
-def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
-    Cap = what[:1].upper() + what[1:]
+def _not_an_answer(answer, Cap):
+    """The message for answers that are not formulas at all, or None."""
     if answer is None or answer is Ellipsis or answer is NOT_ATTEMPTED:
         return _fail("Not attempted yet: replace the placeholder with your answer.",
                      status="not attempted")
@@ -230,12 +564,67 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
     if isinstance(answer, dict):
         return _fail(f"{Cap} is a dict, but a formula, a vector or a matrix is expected.",
                      status="invalid")
-    if callable(answer) and not isinstance(answer, sp.Basic):
+    if callable(answer) and not isinstance(answer, (sp.Basic, sp.MatrixBase)):
         return _fail(f"{Cap} is a function. Return (or write) the formula itself, not a "
                      "function that makes it.", status="invalid")
+    too_large = _fail(f"{Cap} is very large (more than {MAX_NODES} operations). Simplify it "
+                      "(or write it out by hand) before checking.", status="invalid",
+                      diagnosis="too large")
+    if isinstance(answer, (list, tuple)) and _count_entries(answer, MAX_ENTRIES) > MAX_ENTRIES:
+        return too_large
+    if isinstance(answer, np.ndarray) and answer.size > MAX_ENTRIES:
+        return too_large
+    if isinstance(answer, sp.MatrixBase) and answer.rows * answer.cols > MAX_ENTRIES:
+        return too_large
+    return None
+
+
+def _normalize(ans, by_name, funcs_by_name):
+    """A student's Symbol('m') is the exercise's m, whatever assumptions either was made with;
+    likewise theta(t) made with sp.Function."""
+    rule = {}
+    for e in _entries(ans):
+        for s in e.free_symbols:
+            if s.name in by_name and s != by_name[s.name]:
+                rule[s] = by_name[s.name]
+    if rule:
+        ans = _map(ans, lambda e: e.xreplace(rule))
+    rule = {}
+    for e in _entries(ans):
+        for f in e.atoms(AppliedUndef):
+            target = funcs_by_name.get((str(f.func), f.args))
+            if target is not None and target != f:
+                rule[f] = target
+    if rule:
+        ans = _map(ans, lambda e: e.xreplace(rule))
+    return ans
+
+
+def _names(symbols, funcs):
+    """How the exercise's symbols are listed to a student: 'I, g, m and theta(t)'."""
+    shown = sorted({str(f) for f in funcs if isinstance(f, AppliedUndef)})
+    t_in_funcs = any(isinstance(f, AppliedUndef) and sp.Symbol("t") in f.args for f in funcs)
+    shown = sorted(s.name for s in symbols if not (t_in_funcs and s.name == "t")) + shown
+    if not shown:
+        return "numbers only"
+    return shown[0] if len(shown) == 1 else ", ".join(shown[:-1]) + " and " + shown[-1]
+
+
+def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, symbols):
+    deadline = time.perf_counter() + TIME_BUDGET
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+        raise TypeError(f"samples must be a positive integer, got {samples!r}")
+    Cap = what[:1].upper() + what[1:]
+    early = _not_an_answer(answer, Cap)
+    if early is not None:
+        return early
     ans, problem = _as_sympy(answer, Cap)
     if problem:
         return _fail(problem, status="invalid")
+    if _count_nodes(ans, MAX_NODES) > MAX_NODES:
+        return _fail(f"{Cap} is very large (more than {MAX_NODES} operations). Simplify it "
+                     "(or write it out by hand) before checking.", status="invalid",
+                     diagnosis="too large")
     exp, problem = _as_sympy(expected, "the expected answer")
     if problem:
         raise ValueError(problem)
@@ -256,66 +645,98 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what):
     wrong = {}  # the listed mistakes, whose symbols an answer may use too
     for hint, expr in (mistakes or {}).items():
         w, problem = _as_sympy(expr, "a listed mistake")
+        if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
+            w = sp.Matrix([[w]])
         if problem is None and _shape(w) == _shape(exp):
             wrong[hint] = w
-    mistake_symbols = set().union(*(w.free_symbols for w in wrong.values())) - exp_symbols
-    # a student's Symbol('m') is the exercise's m, whatever assumptions either was made with
-    by_name = {s.name: s for s in exp_symbols | mistake_symbols}
-    ans = ans.xreplace({s: by_name[s.name] for s in ans.free_symbols
-                        if s.name in by_name and s != by_name[s.name]})
+    known = {s if isinstance(s, sp.Symbol) else sp.Symbol(str(s)) for s in (symbols or ())}
+    other = set().union(*(_unknowns(w)[0] for w in wrong.values())) | known
+    mistake_funcs = set().union(*(_unknowns(w)[1] for w in wrong.values()))
+    by_name = {s.name: s for s in other}
+    by_name.update({s.name: s for s in exp_symbols})
+    funcs_by_name = {(str(f.func), f.args): f for f in exp_funcs | mistake_funcs
+                     if isinstance(f, AppliedUndef)}
+    ans = _normalize(ans, by_name, funcs_by_name)
+    if ans == exp:  # exact and free: nothing to evaluate
+        return Feedback(True, "Correct.")
     ans_symbols, ans_funcs = _unknowns(ans)
-    known_names = {s.name for s in exp_symbols}
-    strangers = sorted(s.name for s in ans_symbols - exp_symbols - mistake_symbols)
-    if strangers:
-        known = ", ".join(sorted(known_names | {str(f) for f in exp_funcs
-                                                if isinstance(f, AppliedUndef)}))
-        return _fail(f"{Cap} uses {', '.join(strangers)}, which this exercise does not know "
-                     f"(it is written in {known or 'numbers only'}).",
-                     status="invalid", diagnosis="unknown symbol")
-    strange_funcs = sorted(str(f) for f in ans_funcs - exp_funcs if isinstance(f, AppliedUndef))
-    if strange_funcs:
-        return _fail(f"{Cap} uses {', '.join(strange_funcs)}, which this exercise does not know.",
-                     status="invalid", diagnosis="unknown symbol")
-
-    rng = random.Random(seed)
-    symbols = exp_symbols | ans_symbols
-    funcs = exp_funcs | ans_funcs
+    allowed = {by_name[n] for n in by_name}
+    strangers = ans_symbols - allowed
+    strange_funcs = ans_funcs - exp_funcs - mistake_funcs
     for w in wrong.values():
-        symbols |= w.free_symbols
-        funcs |= set(w.atoms(AppliedUndef)) | set(w.atoms(sp.Derivative))
-    points = [_random_point(symbols, funcs, rng) for _ in range(samples)]
-    a_vals, e_vals = [], []
-    for point, fpoint in points:
-        a_vals.append(_evaluate(ans, point, fpoint))
-        e_vals.append(_evaluate(exp, point, fpoint))
-    a_vals, e_vals = np.array(a_vals), np.array(e_vals)
+        exp_funcs = exp_funcs | _unknowns(w)[1]
+    points = _Points(allowed | ans_symbols, exp_funcs | ans_funcs, samples, seed, deadline)
+
+    a_vals = points.values(ans)
+    if strangers or strange_funcs:
+        # a symbol that cancels (t in sin(t)**2 + cos(t)**2) is no mistake: vary it alone
+        env = dict(points.env)
+        rng = random.Random(seed + 1)
+        for s in strangers:
+            env[s] = points.draw(s, rng)
+        for f in strange_funcs:
+            env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
+                               for _ in range(samples)], dtype=complex)
+        if not (np.all(np.isfinite(a_vals)) and _close(points.values(ans, env), a_vals, 1e-9)):
+            names = sorted({s.name for s in strangers} | {str(f) for f in strange_funcs
+                                                          if isinstance(f, AppliedUndef)})
+            names = names or sorted(str(f) for f in strange_funcs)
+            listed = _names(exp_symbols | known | set(by_name.values()),
+                            exp_funcs | mistake_funcs)
+            return _fail(f"{Cap} uses {', '.join(names)}, which this exercise does not know. "
+                         f"The exercise's symbols are {listed}.",
+                         status="invalid", diagnosis="unknown symbol")
+    e_vals = points.values(exp)
     if not np.all(np.isfinite(a_vals)):
         return _fail(f"{Cap} gives NaN or infinity at ordinary values of its symbols "
                      "(a division by zero?).", diagnosis="not finite")
-    scale = max(np.max(np.abs(e_vals)), 1e-300)
-    if _close(a_vals, e_vals, scale, rtol):
+    if _close(a_vals, e_vals, rtol):
         return Feedback(True, "Correct.")
-    if up_to_sign and _close(a_vals, -e_vals, scale, rtol):
+    if up_to_sign and _close(a_vals, -e_vals, rtol):
         return Feedback(True, "Correct (written with the opposite overall sign, which is the "
                               "same equation).")
+    parts = a_vals.shape[1]
+    right = int(np.sum(_entry_close(a_vals, e_vals, rtol))) if parts > 1 else 0
+    if up_to_sign and parts > 1:
+        right = max(right, int(np.sum(_entry_close(a_vals, -e_vals, rtol))))
+    score_text = f" Score: {right}/{parts}." if parts > 1 else ""
+
+    def fail(message, diagnosis):
+        return Feedback(False, message + score_text, status="incorrect",
+                        score=right / parts if parts > 1 else 0.0, diagnosis=diagnosis)
+
+    def matches(values):
+        return _close(a_vals, values, rtol) or (up_to_sign and _close(a_vals, -values, rtol))
+
     for hint, w in wrong.items():
-        w_vals = np.array([_evaluate(w, point, fpoint) for point, fpoint in points])
-        if _close(a_vals, w_vals, scale, rtol) or (up_to_sign and
-                                                   _close(a_vals, -w_vals, scale, rtol)):
-            return _fail(f"Not yet: {hint}", diagnosis=hint)
-    if np.max(np.abs(e_vals)) > 0 and _close(a_vals, -e_vals, scale, rtol):
-        return _fail("Not yet: the sign of your whole answer is flipped.", diagnosis="sign")
+        if matches(points.values(w)):
+            return fail(f"Not yet: {hint}", hint)
+    nonzero = np.max(np.abs(e_vals)) > 0
+    if nonzero and _close(a_vals, -e_vals, rtol):
+        return fail("Not yet: the sign of your whole answer is flipped.", "sign")
     for factor, words in [(2, "twice"), (0.5, "half")]:
-        if np.max(np.abs(e_vals)) > 0 and _close(a_vals, factor * e_vals, scale, rtol):
-            return _fail(f"Not yet: {what} is {words} the right value everywhere (a missing or "
-                         "extra factor ½?).", diagnosis="factor 2")
-    if _shape(exp) not in ((), (1, 1)):
-        rows, cols = _shape(exp)
-        bad = [k for k in range(rows * cols)
-               if not _close(a_vals[:, k], e_vals[:, k], scale, rtol)]
-        where = ", ".join(f"row {k // cols + 1}" if cols == 1 else
-                          f"({k // cols + 1}, {k % cols + 1})" for k in bad[:4])
-        return _fail(f"Not yet: {len(bad)} of {rows * cols} entries differ from the right "
-                     f"answer: {where}.", diagnosis="entries")
-    return _fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
-                 "symbols.")
+        if nonzero and matches(factor * e_vals):
+            return fail(f"Not yet: {what} is {words} the right value everywhere (a missing or "
+                        "extra factor ½?).", "factor 2")
+    if _shape(exp) not in ((), (1, 1)) and exp.rows == exp.cols and matches(
+            points.values(exp.T)):
+        return fail("Not yet: your matrix is the transpose of the right one (rows and "
+                    "columns swapped: entry (i, j) of row i multiplies the j-th rate or "
+                    "acceleration).", "transposed")
+    for diagnosis, message, values in _generic_mistakes(exp, points, known):
+        if time.perf_counter() > deadline:
+            break
+        try:
+            if not isinstance(values, np.ndarray):
+                values = points.fast_values(values)
+        except Exception:  # a candidate that cannot be evaluated quickly is skipped
+            continue
+        if np.all(np.isfinite(values)) and not _close(values, e_vals, rtol) and matches(values):
+            return fail(f"Not yet: {message}", diagnosis)
+    if parts > 1:
+        right, details = _entry_details(a_vals, e_vals, _shape(exp), rtol)
+        bad = parts - right
+        return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
+                    f"{'; '.join(details[:6])}.", "entries")
+    return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
+                "symbols.", None)

@@ -116,7 +116,8 @@ def _check_holding(answer):
         return _invalid(f"Your answer depends on {' and '.join(extra)}, but an arm held at rest "
                         "does not accelerate: its inertia asks for no torque. Write the "
                         "torque in m, g, r and θ.", "inertia at rest")
-    return compare(answer, _holding_expected(), mistakes=_holding_mistakes())
+    return compare(answer, _holding_expected(), mistakes=_holding_mistakes(),
+                   symbols=_symbols())
 
 
 register(Exercise(
@@ -166,7 +167,7 @@ def _check_acceleration(answer):
         return Feedback(False, "Not yet: your answer depends on g, but at θ = 0 the weight "
                                "has no lever arm about the pivot, so gravity asks for no "
                                "torque there.", diagnosis="gravity at the bottom")
-    return compare(answer, _acceleration_expected(), mistakes=mistakes)
+    return compare(answer, _acceleration_expected(), mistakes=mistakes, symbols=_symbols())
 
 
 register(Exercise(

@@ -31,6 +31,11 @@ def _forcing():
     return sp.symbols("F0 w", positive=True)
 
 
+def _notebook_symbols():
+    """The symbols the notebook's exercise section defines: m, k, c, F0, w (and x(t))."""
+    return list(sp.symbols("m k c F0 w", positive=True))
+
+
 # -- Exercise 2.1: the spring-mass equation of motion ---------------------------------
 def _eom_expected():
     x, m, k = _spring_mass()
@@ -52,6 +57,7 @@ def _eom_mistakes():
 
 register(Exercise(
     lecture="02", name="spring_mass_eom", title="The spring-mass equation of motion",
+    symbols=_notebook_symbols,
     expected=_eom_expected, mistakes=_eom_mistakes, up_to_sign=True,
     hint_text="Compute d/dt(∂L/∂ẋ) - ∂L/∂x with L = ½ m ẋ² - ½ k x², and set it to 0.",
     solution_text="m ẍ + k x = 0, from ∂L/∂ẋ = m ẋ and ∂L/∂x = -k x.",
@@ -88,6 +94,7 @@ def _damped_mistakes():
 
 register(Exercise(
     lecture="02", name="damped_eom", title="The damped spring-mass equation of motion",
+    symbols=_notebook_symbols,
     expected=_damped_expected, mistakes=_damped_mistakes, up_to_sign=True,
     hint_text="L is the same as without the damper; the damper only adds Q = -c ẋ on the "
               "right of d/dt(∂L/∂ẋ) - ∂L/∂x = Q. Bring everything to the left.",
@@ -118,6 +125,7 @@ def _wn_mistakes():
 
 register(Exercise(
     lecture="02", name="natural_frequency", title="The natural frequency of the spring-mass",
+    symbols=_notebook_symbols,
     expected=_wn_expected, mistakes=_wn_mistakes,
     hint_text="Divide the equation of motion by m and compare it with ẍ + ω_n² x = 0.",
     solution_text="ω_n = √(k/m) (in rad/s); the period is 2π/ω_n = 2π √(m/k).",
@@ -151,7 +159,7 @@ def _amplitude_mistakes():
 
 
 register(Exercise(
-    lecture="02", name="steady_state_amplitude",
+    lecture="02", name="steady_state_amplitude", symbols=_notebook_symbols,
     title="The steady-state amplitude of the forced, damped spring-mass",
     expected=_amplitude_expected, mistakes=_amplitude_mistakes,
     hint_text="Put x = A cos(w t) + B sin(w t) into m ẍ + c ẋ + k x = F0 cos(w t), match the "

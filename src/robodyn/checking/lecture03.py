@@ -9,6 +9,12 @@ import sympy as sp
 from ..lagrange import dynamicsymbols, t
 from .registry import Exercise, register
 
+
+def _notebook_symbols():
+    """The symbols the notebook's exercise section defines: m, l, g, r, I (and θ(t))."""
+    return list(sp.symbols("m l g r I", positive=True))
+
+
 # -- 3.1 the equation of motion of the point-mass pendulum ---------------------------
 
 
@@ -48,6 +54,7 @@ def _eom_mistakes():
 
 register(Exercise(
     lecture="03", name="pendulum_eom", title="The equation of motion of the pendulum",
+    symbols=_notebook_symbols,
     expected=_eom_expected, mistakes=_eom_mistakes, up_to_sign=True,
     hint_text="With T = ½ m (l θ̇)² and V = m g l (1 - cos θ), compute ∂L/∂θ̇, its time "
               "derivative and ∂L/∂θ for L = T - V; the torque is d/dt ∂L/∂θ̇ - ∂L/∂θ. Mind the "
@@ -89,6 +96,7 @@ def _pivot_inertia_mistakes():
 
 register(Exercise(
     lecture="03", name="pivot_inertia", title="The rigid body's inertia about the pivot",
+    symbols=_notebook_symbols,
     expected=_pivot_inertia_expected, mistakes=_pivot_inertia_mistakes,
     hint_text="Write the kinetic energy as that of the centre of mass, ½ m v_c² with "
               "v_c = r θ̇, plus that of the rotation about the centre of mass, ½ I θ̇²; the "
@@ -129,7 +137,7 @@ def _omega_mistakes():
 
 
 register(Exercise(
-    lecture="03", name="natural_frequency",
+    lecture="03", name="natural_frequency", symbols=_notebook_symbols,
     title="The small-angle natural frequency of the rigid-body pendulum",
     expected=_omega_expected, mistakes=_omega_mistakes,
     hint_text="Replace sin θ by θ in the equation of motion with τ = 0 and bring it to the "

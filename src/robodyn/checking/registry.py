@@ -41,6 +41,18 @@ class Exercise:
         up_to_sign: accept the answer with the opposite overall sign.
         check_fn: a custom check(answer) -> Feedback, for answers that are not
             formulas (numbers with a tolerance, functions); replaces compare.
+        symbols: a function returning the symbols the notebook defines for the
+            exercise (an answer may use them; any other symbol that changes the
+            value is reported as unknown, and these are named in that message).
+            By default, the symbols of the expected answer and of the mistakes.
+
+    Example:
+        >>> import sympy as sp
+        >>> x = sp.Symbol('x')
+        >>> e = Exercise("99", "double", "Twice x", expected=lambda: 2*x,
+        ...              mistakes=lambda: {"that is x squared": x**2})
+        >>> print(e.check(x**2))
+        [FAIL] Not yet: that is x squared
     """
 
     lecture: str
@@ -53,6 +65,7 @@ class Exercise:
     up_to_sign: bool = False
     rtol: float = 1e-8
     check_fn: object = field(default=None, repr=False)
+    symbols: object = field(default=None, repr=False)
 
     def check(self, answer) -> Feedback:
         """Check an answer; never raises. Shows as a pass or fail in the notebook."""
@@ -60,8 +73,9 @@ class Exercise:
             if self.check_fn is not None:
                 return self.check_fn(answer)
             wrong = self.mistakes() if self.mistakes else None
+            known = self.symbols() if self.symbols else None
             return compare(answer, self.expected(), mistakes=wrong, up_to_sign=self.up_to_sign,
-                           rtol=self.rtol)
+                           rtol=self.rtol, symbols=known)
         except Exception as exc:  # a defect of ours must not look like the student's
             return Feedback(False, f"The checker could not check this answer "
                                    f"({type(exc).__name__}); please tell the instructor.",
