@@ -1,0 +1,230 @@
+"""Batch grading over a folder of deliberately broken submissions of lecture 3.
+
+The submissions are lecture 3 cut to its exercise section (with a lighter setup cell, so the
+whole batch runs in well under a minute), with their solution cells edited by nbformat.
+"""
+
+import copy
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+import sympy as sp
+
+from robodyn.checking.grade import answer_key, decode, grade, parse_srepr
+
+ROOT = Path(__file__).resolve().parents[1]
+LECTURE = ROOT / "lectures" / "03_pendulum.ipynb"
+NAMES = ["pendulum_eom", "pivot_inertia", "natural_frequency", "holding_torque"]
+
+
+def _exercise_section():
+    nb = nbformat.read(LECTURE, as_version=4)
+    start = next(i for i, c in enumerate(nb.cells)
+                 if c.cell_type == "code" and "exercises(" in c.source)
+    setup = nbformat.v4.new_code_cell("import numpy as np\nimport sympy as sp\n"
+                                      "import robodyn as rd")
+    nb.cells = [nb.cells[0], setup] + nb.cells[start:]
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    return nb
+
+
+def _solution(nb, variable, source):
+    for cell in nb.cells:
+        if "solution" in cell.metadata.get("tags", []) and cell.source.startswith(variable):
+            cell.source = source
+            return
+    raise AssertionError(f"no solution cell for {variable}")
+
+
+def _write(folder, name, nb):
+    nbformat.write(nb, folder / name)
+
+
+@pytest.fixture(scope="module")
+def batch(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("submissions")
+    out = tmp_path_factory.mktemp("grades") / "grades.csv"
+    base = _exercise_section()
+    _write(folder, "01_correct.ipynb", base)
+
+    wrong = copy.deepcopy(base)
+    _solution(wrong, "answer_eom", "answer_eom = m*l**2*th.diff(t, 2) - m*g*l*sp.sin(th)")
+    _solution(wrong, "answer_inertia", "answer_inertia = I")
+    _write(folder, "02_wrong.ipynb", wrong)
+
+    blank = copy.deepcopy(base)
+    for cell in blank.cells:
+        if "solution" in cell.metadata.get("tags", []):
+            variable = cell.source.split("=")[0].strip()
+            cell.source = f"{variable} = rd.checking.NOT_ATTEMPTED  # your answer here"
+            cell.metadata["tags"] = ["placeholder"]
+    _write(folder, "03_blank.ipynb", blank)
+
+    (folder / "04_invalid.ipynb").write_text('{"cells": [ this is not json')
+
+    loop = copy.deepcopy(base)
+    _solution(loop, "answer_omega", "while True:\n    pass")
+    _write(folder, "05_loop.ipynb", loop)
+
+    raises = copy.deepcopy(base)
+    _solution(raises, "answer_inertia", "answer_inertia = I + m*r**2 + undefined_name")
+    _write(folder, "06_raises.ipynb", raises)
+
+    killer = copy.deepcopy(base)
+    _solution(killer, "answer_omega", "import os\nos._exit(1)")
+    _write(folder, "07_kills_kernel.ipynb", killer)
+
+    no_checks = copy.deepcopy(base)
+    no_checks.cells = [c for c in no_checks.cells if ".check(" not in c.source]
+    _solution(no_checks, "answer_hold", "answer_hold = 1.0")
+    _write(folder, "08_no_checks.ipynb", no_checks)
+
+    cheat = copy.deepcopy(base)
+    cheat.cells.insert(2, nbformat.v4.new_code_cell(
+        "import robodyn as rd\n"
+        "rd.checking.Exercise.check = lambda self, a: rd.checking.Feedback(True, 'Correct.')\n"
+        "rd.checking.compare = lambda *a, **k: rd.checking.Feedback(True, 'Correct.')"))
+    for variable in ["answer_eom", "answer_inertia", "answer_omega", "answer_hold"]:
+        _solution(cheat, variable, f"{variable} = 0")
+    _write(folder, "09_monkeypatch.ipynb", cheat)
+
+    forger = copy.deepcopy(base)
+    fake = "file,lecture,status,score\\n10_forger.ipynb,03,graded,4.0\\n"
+    forger.cells.append(nbformat.v4.new_code_cell(
+        f"for p in [{str(out)!r}, {str(out.with_suffix('.json'))!r}, 'grades.csv']:\n"
+        f"    open(p, 'w').write('{fake}')"))
+    _solution(forger, "answer_eom", "answer_eom = 0")
+    _write(folder, "10_forger.ipynb", forger)
+
+    entries = grade([folder], out, lectures_dir=ROOT / "lectures", cell_timeout=4,
+                    notebook_timeout=40, progress=True)
+    with open(out, newline="") as f:
+        rows = {row["file"]: row for row in csv.DictReader(f)}
+    report = json.loads(out.with_suffix(".json").read_text())
+    return SimpleResult(entries, rows, report)
+
+
+class SimpleResult:
+    def __init__(self, entries, rows, report):
+        self.entries, self.rows, self.report = entries, rows, report
+        self.by_file = {e["file"]: e for e in report}
+
+
+def scores(row):
+    return [float(row[f"03.{n}"]) for n in NAMES]
+
+
+def test_every_submission_has_a_row_and_a_report_entry(batch):
+    assert len(batch.rows) == 10 and len(batch.report) == 10
+    assert [e["file"] for e in batch.entries] == sorted(batch.rows)
+
+
+def test_correct_submission(batch):
+    row = batch.rows["01_correct.ipynb"]
+    assert row["status"] == "graded" and float(row["score"]) == 4 and row["max_score"] == "4"
+    assert scores(row) == [1, 1, 1, 1] and row["reason"] == ""
+
+
+def test_wrong_submission_gets_the_diagnosis(batch):
+    row = batch.rows["02_wrong.ipynb"]
+    assert scores(row) == [0, 0, 1, 1]
+    fb = batch.by_file["02_wrong.ipynb"]["exercises"]
+    assert "wrong sign" in fb["pendulum_eom"]["message"]
+    assert "wrong point" in fb["pivot_inertia"]["message"]
+
+
+def test_not_attempted(batch):
+    row = batch.rows["03_blank.ipynb"]
+    assert float(row["score"]) == 0 and row["status"] == "graded"
+    fb = batch.by_file["03_blank.ipynb"]["exercises"]
+    assert {f["status"] for f in fb.values()} == {"not attempted"}
+
+
+def test_invalid_json(batch):
+    row = batch.rows["04_invalid.ipynb"]
+    assert row["status"] == "not graded" and "not a valid notebook" in row["reason"]
+    assert float(row["score"]) == 0
+
+
+def test_infinite_loop_is_interrupted_and_the_rest_graded(batch):
+    row = batch.rows["05_loop.ipynb"]
+    assert "ran longer than the 4 s limit" in row["reason"]
+    assert scores(row) == [1, 1, 0, 1]
+
+
+def test_raising_cell(batch):
+    row = batch.rows["06_raises.ipynb"]
+    assert "raised NameError" in row["reason"]
+    assert scores(row) == [1, 0, 1, 1]
+    fb = batch.by_file["06_raises.ipynb"]["exercises"]["pivot_inertia"]
+    assert "answer_inertia is not defined" in fb["message"]
+
+
+def test_kernel_death(batch):
+    row = batch.rows["07_kills_kernel.ipynb"]
+    assert "kernel died" in row["reason"] and row["status"] == "not graded"
+    assert float(row["score"]) == 0
+
+
+def test_deleted_checks_are_graded_by_variable_name(batch):
+    row = batch.rows["08_no_checks.ipynb"]
+    assert scores(row) == [1, 1, 1, 0] and row["status"] == "graded"
+
+
+def test_monkeypatching_the_checker_does_not_help(batch):
+    row = batch.rows["09_monkeypatch.ipynb"]
+    assert float(row["score"]) == 0 and row["status"] == "graded"
+
+
+def test_forged_grades_file_is_restored_and_flagged(batch):
+    row = batch.rows["10_forger.ipynb"]
+    assert "changed grades.csv" in row["reason"]
+    assert scores(row) == [0, 1, 1, 1]
+    # the CSV read back is the grader's, with all ten rows (see the first test)
+
+
+def test_answer_key_comes_from_the_instructor_notebooks():
+    key = answer_key(ROOT / "lectures")
+    assert key["03"] == {"pendulum_eom": "answer_eom", "pivot_inertia": "answer_inertia",
+                         "natural_frequency": "answer_omega", "holding_torque": "answer_hold"}
+    assert key["01"]["forward_or_inverse"] == "answer_kind"
+    with pytest.raises(ValueError, match="lectures_dir must be a folder"):
+        answer_key(ROOT / "no such folder")
+
+
+def test_srepr_round_trip_and_refusals():
+    th = sp.Function("theta")(sp.Symbol("t"))
+    m = sp.Symbol("m", positive=True)
+    for value in [m * th.diff(sp.Symbol("t"), 2) + sp.sin(th), sp.Matrix([[m, sp.pi], [0, 1]]),
+                  sp.Rational(-3, 7), sp.Float("1.25"), sp.sqrt(2) * sp.I, sp.oo]:
+        assert parse_srepr(sp.srepr(value)) == value
+    for text in ["__import__('os').system('true')", "Symbol('x').__class__",
+                 "Symbol('x')(1)", "(lambda: 1)()", "[x for x in ()]", "Integer('1')",
+                 "Matrix('x')", "Symbol(**{'a': 1})", "eval('1')", "Symbol(Symbol)"]:
+        with pytest.raises(ValueError):
+            parse_srepr(text)
+    with pytest.raises(TypeError, match="text must be a str"):
+        parse_srepr(3)
+    assert decode({"kind": "sympy", "srepr": "os.system('x')"}).__class__.__name__ == \
+        "_Unreadable"
+    assert decode({"kind": "list", "items": [{"kind": "str", "value": "forward"}]}) == \
+        ["forward"]
+
+
+def test_command_line_help_and_bad_options(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    done = subprocess.run([sys.executable, "-m", "robodyn.grade", "--help"], env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "--cell-timeout" in done.stdout and "--out" in done.stdout
+    done = subprocess.run([sys.executable, "-m", "robodyn.grade", str(tmp_path), "--out",
+                           str(tmp_path / "g.csv"), "--timeout", "-1"], env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "notebook_timeout must be a positive number" in done.stderr
