@@ -662,7 +662,9 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     ans_symbols, ans_funcs = _unknowns(ans)
     allowed = {by_name[n] for n in by_name}
     strangers = ans_symbols - allowed
-    strange_funcs = ans_funcs - exp_funcs - mistake_funcs
+    known_funcs = {f for f in exp_funcs | mistake_funcs if isinstance(f, AppliedUndef)}
+    strange_funcs = {f for f in ans_funcs - exp_funcs - mistake_funcs
+                     if (f.expr if isinstance(f, sp.Derivative) else f) not in known_funcs}
     for w in wrong.values():
         exp_funcs = exp_funcs | _unknowns(w)[1]
     points = _Points(allowed | ans_symbols, exp_funcs | ans_funcs, samples, seed, deadline)
@@ -678,9 +680,8 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
             env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
                                for _ in range(samples)], dtype=complex)
         if not (np.all(np.isfinite(a_vals)) and _close(points.values(ans, env), a_vals, 1e-9)):
-            names = sorted({s.name for s in strangers} | {str(f) for f in strange_funcs
-                                                          if isinstance(f, AppliedUndef)})
-            names = names or sorted(str(f) for f in strange_funcs)
+            names = sorted({s.name for s in strangers} | {
+                str(f.expr if isinstance(f, sp.Derivative) else f) for f in strange_funcs})
             listed = _names(exp_symbols | known | set(by_name.values()),
                             exp_funcs | mistake_funcs)
             return _fail(f"{Cap} uses {', '.join(names)}, which this exercise does not know. "
