@@ -2,6 +2,7 @@
 
 import decimal
 import fractions
+import importlib
 import time
 
 import numpy as np
@@ -275,3 +276,47 @@ def test_feedback_display():
     wrong = compare(-m * g, m * g, mistakes={"<b>bold</b> & co": -m * g})
     assert "&lt;b&gt;" in wrong._repr_html_()
     assert compare(2 * m, m, what="the mass").message.startswith("Not yet: the mass")
+
+
+# -- the evaluation paths, symbols the exercise knows, scores -----------------------------
+def test_functions_numpy_does_not_know_go_through_evalf():
+    passes(PEND_EOM + sp.erf(m) + sp.erfc(m) - 1, PEND_EOM)
+    passes(sp.Piecewise((m, g > l), (m, True)) * g, m * g)
+    passes(sp.Max(m, g) + sp.Min(m, g), m + g)
+    fails(PEND_EOM + sp.erf(m) - 1, PEND_EOM)
+
+
+def test_slow_functions_are_stopped_by_the_time_budget(monkeypatch):
+    cmp = importlib.import_module("robodyn.checking.compare")
+    monkeypatch.setattr(cmp, "TIME_BUDGET", 0.0)
+    fb = compare(PEND_EOM + sp.erf(m) + sp.erfc(m) - 1, PEND_EOM)
+    assert fb.status == "invalid" and fb.diagnosis == "too slow"
+    assert "too long" in fb.message
+
+
+def test_symbols_the_exercise_knows_are_listed_not_the_answer():
+    tau = sp.Symbol("tau")
+    fb = fails(PEND_EOM + tau, PEND_EOM, symbols=[m, g, l, sp.Symbol("r"), sp.Symbol("I")])
+    assert fb.diagnosis == "unknown symbol"
+    assert fb.message.startswith("Your answer uses tau, which this exercise does not know.")
+    assert "I, g, l, m, r and theta(t)" in fb.message
+    # a known symbol that does not belong is an ordinary wrong answer
+    fb = fails(PEND_EOM + sp.Symbol("r") * m, PEND_EOM, symbols=[sp.Symbol("r")])
+    assert fb.status == "incorrect"
+
+
+def test_a_symbol_that_cancels_is_not_unknown():
+    s = sp.Symbol("s")
+    passes(PEND_EOM * (sp.sin(t) ** 2 + sp.cos(t) ** 2), PEND_EOM)
+    passes(m * g * l * (sp.sin(s) ** 2 + sp.cos(s) ** 2), m * g * l)
+    passes(m * g * l + s - s * (sp.cosh(s) ** 2 - sp.sinh(s) ** 2), m * g * l)
+    fb = fails(m * g * l * (1 + s - s), m * g * l * s)  # s is known here: evaluates to wrong
+    assert fb.status == "incorrect"
+
+
+def test_score_of_a_vector_or_matrix_is_the_fraction_of_right_entries():
+    fb = compare(sp.Matrix([G_VEC[0], 0]), G_VEC)
+    assert fb.score == 0.5 and "Score: 1/2" in fb.message and "row 2: zero" in fb.message
+    fb = compare(ARM_M.applyfunc(lambda e: -e), ARM_M)
+    assert fb.score == 0.0 and fb.diagnosis == "sign"
+    assert compare(ARM_M, ARM_M).score == 1.0

@@ -210,39 +210,49 @@ def test_eom_vector_with_coriolis_terms_dropped_or_halved():
     assert fb.diagnosis == "gravity sign"
 
 
+class Timer:
+    """CPU time of this process (what the checker controls; other processes on a shared
+    machine inflate the wall time) and the wall time, with a generous bound on the latter."""
+
+    def __enter__(self):
+        self.cpu, self.wall = time.process_time(), time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        self.cpu = time.process_time() - self.cpu
+        self.wall = time.perf_counter() - self.wall
+        assert self.cpu < 1.0 and self.wall < 3.0, (self.cpu, self.wall)
+
+
 def test_a_giant_answer_is_refused_or_checked_quickly():
+    from robodyn.checking.compare import MAX_NODES, _count_nodes
     giant = sp.Add(*[sp.sin(j * th) * m**j / (j + l) for j in range(1, 3000)])
-    huge_list = [[m] * 1000] * 1000
-    start = time.perf_counter()
-    fb = compare(giant, PEND)
-    assert time.perf_counter() - start < 1.0
+    with Timer():
+        fb = compare(giant, PEND)
     assert fb.status == "invalid" and "very large" in fb.message
     big = sp.Add(*[sp.sin(j * th) * m / (j + l) for j in range(1, 300)])  # under the limit
     same = sp.Add(*[2 * sp.sin(j * th / 2) * sp.cos(j * th / 2) * m / (j + l)
                     for j in range(1, 300)])
     answer = PEND + big - same
-    from robodyn.checking.compare import MAX_NODES, _count_nodes
     assert 5000 < _count_nodes(answer, MAX_NODES) <= MAX_NODES
-    start = time.perf_counter()
-    fb = compare(answer, PEND)
-    elapsed = time.perf_counter() - start
+    with Timer():
+        fb = compare(answer, PEND)
     assert fb.passed, fb.message
-    assert elapsed < 1.0
     answer = PEND + big
-    start = time.perf_counter()
-    fb = compare(answer, PEND, mistakes={"x": -PEND})
-    assert not fb.passed and time.perf_counter() - start < 1.0
-    print(f"\ncompare on a {_count_nodes(answer, MAX_NODES)}-node answer: "
-          f"{1e3 * (time.perf_counter() - start):.0f} ms")
+    with Timer() as timer:
+        fb = compare(answer, PEND, mistakes={"x": -PEND})
+    assert not fb.passed
+    print(f"\ncompare on a {_count_nodes(answer, MAX_NODES)}-node wrong answer: "
+          f"{1e3 * timer.wall:.0f} ms")
     deep = th
     for _ in range(400):
         deep = sp.sin(deep) + m
-    start = time.perf_counter()
-    assert not compare(deep, PEND).passed
-    assert time.perf_counter() - start < 1.0
-    start = time.perf_counter()
-    assert compare(huge_list, ARM_M).diagnosis == "too large"
-    assert time.perf_counter() - start < 1.0
+    with Timer():
+        fb = compare(deep, PEND)
+    assert not fb.passed and "nested too deeply" in fb.message
+    huge_list = [[m] * 1000] * 1000
+    with Timer():
+        assert compare(huge_list, ARM_M).diagnosis == "too large"
 
 
 def test_unknown_symbols_that_cancel_are_fine_and_others_are_named():

@@ -413,12 +413,12 @@ def _generic_mistakes(exp, points, known):
         yield ("gravity missing", "the gravity terms are missing.", xr({g: 0}))
     damping = [s for name, s in symbols.items() if _DAMPING.match(name)]
     if damping:
-        yield ("damping sign", "the damping term has the wrong sign: a damper's force opposes "
-               "the velocity, and it enters as the generalized force Q = −c q̇ on the "
-               "right-hand side.", xr({c: -c for c in damping}))
-        yield ("damping missing", "the damping term is missing: it enters as the generalized "
-               "force Q = −c q̇.", xr({c: 0 for c in damping}))
-    entries = _entries(exp)
+        names = " and ".join(sorted(c.name for c in damping))
+        yield ("damping sign", f"the damping terms (those with {names}) have the wrong sign: a "
+               "damper's force opposes the velocity (Q = −c q̇ on the right-hand side of the "
+               "Euler–Lagrange equation).", xr({c: -c for c in damping}))
+        yield ("damping missing", f"the damping terms (those with {names}) are missing.",
+               xr({c: 0 for c in damping}))
     if any(e.has(sp.sin, sp.cos) for e in entries):
         yield ("sin for cos", "sin and cos are swapped: check from which line the angle is "
                "measured.", _map(exp, _trig_swap))
@@ -547,6 +547,16 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
     try:
         return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, str(what),
                         symbols)
+    except _TooSlow:
+        cap = str(what)[:1].upper() + str(what)[1:]
+        return _fail(f"{cap} takes too long to evaluate (it uses functions that only sympy's "
+                     "slow numerics know). Write it with elementary functions.",
+                     status="invalid", diagnosis="too slow")
+    except RecursionError:
+        cap = str(what)[:1].upper() + str(what)[1:]
+        return _fail(f"{cap} is nested too deeply to check (a function of a function of ... "
+                     "hundreds of levels). Simplify it before checking.", status="invalid",
+                     diagnosis="too large")
     except Exception as exc:  # the checker answers; it does not raise at a student
         cap = str(what)[:1].upper() + str(what)[1:]
         return _fail(f"{cap} could not be checked ({type(exc).__name__}). Write it as a sympy "
