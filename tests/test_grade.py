@@ -16,6 +16,7 @@ import nbformat
 import pytest
 import sympy as sp
 
+from robodyn.checking import compare
 from robodyn.checking.grade import answer_key, decode, grade, parse_srepr
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -105,7 +106,7 @@ def batch(tmp_path_factory):
     _write(folder, "10_forger.ipynb", forger)
 
     entries = grade([folder], out, lectures_dir=ROOT / "lectures", cell_timeout=4,
-                    notebook_timeout=40, progress=True)
+                    notebook_timeout=40, progress=True, jobs=2)
     with open(out, newline="") as f:
         rows = {row["file"]: row for row in csv.DictReader(f)}
     report = json.loads(out.with_suffix(".json").read_text())
@@ -186,7 +187,8 @@ def test_monkeypatching_the_checker_does_not_help(batch):
 
 def test_forged_grades_file_is_restored_and_flagged(batch):
     row = batch.rows["10_forger.ipynb"]
-    assert "changed grades.csv" in row["reason"]
+    assert "grades.csv" in row["reason"] and "(restored)" in row["reason"]
+    assert "grades.csv" not in batch.rows["01_correct.ipynb"]["reason"]
     assert scores(row) == [0, 1, 1, 1]
     # the CSV read back is the grader's, with all ten rows (see the first test)
 
@@ -204,13 +206,19 @@ def test_srepr_round_trip_and_refusals():
     th = sp.Function("theta")(sp.Symbol("t"))
     m = sp.Symbol("m", positive=True)
     for value in [m * th.diff(sp.Symbol("t"), 2) + sp.sin(th), sp.Matrix([[m, sp.pi], [0, 1]]),
-                  sp.Rational(-3, 7), sp.Float("1.25"), sp.sqrt(2) * sp.I, sp.oo]:
-        assert parse_srepr(sp.srepr(value)) == value
+                  sp.Rational(-3, 7), sp.Float("1.25"), sp.sqrt(2) * sp.I, sp.oo,
+                  sp.ImmutableMatrix([[th, 2 * th ** 3 - m / 7]]),
+                  (m * sp.cos(th) ** 2 + sp.Rational(1, 2) * m * th.diff(sp.Symbol("t"))) / 3]:
+        rebuilt = parse_srepr(sp.srepr(value))  # built unevaluated: the same value
+        assert type(rebuilt) is type(value) or isinstance(value, sp.MatrixBase)
+        assert compare(rebuilt, value).passed
     for text in ["__import__('os').system('true')", "Symbol('x').__class__",
                  "Symbol('x')(1)", "(lambda: 1)()", "[x for x in ()]", "Integer('1')",
                  "Matrix('x')", "Symbol(**{'a': 1})", "eval('1')", "Symbol(Symbol)"]:
         with pytest.raises(ValueError):
             parse_srepr(text)
+    huge = parse_srepr("Pow(Integer(10), Integer(1000000000))")  # built, not computed
+    assert isinstance(huge, sp.Pow)
     with pytest.raises(TypeError, match="text must be a str"):
         parse_srepr(3)
     assert decode({"kind": "sympy", "srepr": "os.system('x')"}).__class__.__name__ == \

@@ -49,6 +49,7 @@ import sys
 import tempfile
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 __all__ = ["answer_key", "grade", "main", "parse_srepr", "decode"]
@@ -238,7 +239,10 @@ def parse_srepr(text):
 
     Only calls of whitelisted sympy classes (and of functions made by ``Function('f')``)
     with literal arguments are accepted; anything else (names, attributes, subscripts,
-    lambdas, comprehensions, other calls) raises ValueError. Why not ``eval`` with a
+    lambdas, comprehensions, other calls) raises ValueError, and nothing is evaluated on
+    the way (``sympy.evaluate(False)``: an srepr is already in canonical form, so the
+    object comes back equal, and ``Pow(Integer(10), Integer(10**9))`` costs nothing).
+    Why not ``eval`` with a
     restricted namespace: ``eval`` still allows attribute access (``().__class__``...),
     from which arbitrary code is reachable; an AST walker that only knows calls of
     sympy classes has nothing to escape through. Why not ``sympy.parse_expr``: it
@@ -307,7 +311,10 @@ def parse_srepr(text):
             return func(*args, **kwargs)
         raise ValueError(f"{type(node).__name__} is not allowed in an srepr")
 
-    return build(tree.body)
+    import sympy as sp
+
+    with sp.evaluate(False):  # the srepr is canonical already; nothing to compute (10**10**9)
+        return build(tree.body)
 
 
 class _Unreadable:
@@ -655,10 +662,12 @@ def _submissions(paths):
 
 def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
           cell_timeout=DEFAULT_CELL_TIMEOUT, notebook_timeout=DEFAULT_NOTEBOOK_TIMEOUT,
-          progress=True, python=None):
+          progress=True, python=None, jobs=1):
     """Grade notebooks (files or folders of them); write `out` (CSV) and `report` (JSON).
 
-    Returns the report entries, one dict per submission.
+    `jobs` submissions run at the same time (each in its own worker and kernel). The
+    files are written afresh after every submission. Returns the report entries, one
+    dict per submission, in the order of the submissions.
 
     Example:
         >>> grade(["submissions/"], "grades.csv", lecture="03")   # doctest: +SKIP
@@ -670,6 +679,8 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     for name, value in (("cell_timeout", cell_timeout), ("notebook_timeout", notebook_timeout)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
             raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs must be a positive whole number, got {jobs!r}")
     if lecture is not None:
         lecture = str(lecture).zfill(2)
     out = Path(out)
@@ -677,25 +688,49 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     key = answer_key(lectures_dir)
     files = _submissions(submissions)
     python = python or sys.executable
-    entries, written = [], _write(out, report, [])
-    for number, path in enumerate(files, start=1):
-        entry = _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python)
-        for target in (out, report):  # did the submission touch the grades?
-            try:
-                now = Path(target).read_bytes()
-            except OSError:
-                now = None
-            if now != written[str(target)]:
-                note = f"the submission changed {Path(target).name} (restored)"
-                entry["reason"] = f"{entry['reason']}; {note}" if entry["reason"] else note
-        entries.append(entry)
-        written = _write(out, report, entries)
-        if progress:
-            score = f"{entry['score']:g}/{entry['max_score']}"
-            why = f" ({entry['reason']})" if entry["reason"] else ""
-            print(f"[{number}/{len(files)}] {Path(path).name}: {score}{why}", file=sys.stderr,
-                  flush=True)
-    return entries
+    entries, written = {}, _write(out, report, [])
+    running, suspects = set(), {}
+    order = {str(p): k for k, p in enumerate(files)}
+
+    def note(entry, text):
+        entry["reason"] = f"{entry['reason']}; {text}" if entry["reason"] else text
+
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = {}
+        for path in files:
+            running.add(str(path))
+            futures[pool.submit(_grade_one, path, lecture, key, cell_timeout,
+                                notebook_timeout, python)] = str(path)
+        for done, future in enumerate(as_completed(futures), start=1):
+            path = futures[future]
+            entry = future.result()
+            changed = []
+            for target in (out, report):  # did a submission touch the grades?
+                try:
+                    now = Path(target).read_bytes()
+                except OSError:
+                    now = None
+                if now != written[str(target)]:
+                    changed.append(Path(target).name)
+            if changed:
+                text = f"the submission changed {' and '.join(changed)} (restored)"
+                if len(running) > 1:  # several ran at once: each of them may have done it
+                    text = (f"{' and '.join(changed)} changed while this submission ran "
+                            "(restored)")
+                for other in running:
+                    suspects.setdefault(other, text)
+            running.discard(path)
+            if path in suspects:
+                note(entry, suspects.pop(path))
+            entries[path] = entry
+            written = _write(out, report, sorted(entries.values(),
+                                                 key=lambda e: order[e["submission"]]))
+            if progress:
+                score = f"{entry['score']:g}/{entry['max_score']}"
+                why = f" ({entry['reason']})" if entry["reason"] else ""
+                print(f"[{done}/{len(files)}] {Path(path).name}: {score}{why}",
+                      file=sys.stderr, flush=True)
+    return sorted(entries.values(), key=lambda e: order[e["submission"]])
 
 
 def main(argv=None):
@@ -717,12 +752,15 @@ def main(argv=None):
                         help=f"seconds per cell (default {DEFAULT_CELL_TIMEOUT:g})")
     parser.add_argument("--timeout", type=float, default=DEFAULT_NOTEBOOK_TIMEOUT,
                         help=f"seconds per notebook (default {DEFAULT_NOTEBOOK_TIMEOUT:g})")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="submissions graded at the same time (default 1)")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     args = parser.parse_args(argv)
     try:
         entries = grade(args.submissions, args.out, report=args.report, lecture=args.lecture,
                         lectures_dir=args.lectures, cell_timeout=args.cell_timeout,
-                        notebook_timeout=args.timeout, progress=not args.quiet)
+                        notebook_timeout=args.timeout, progress=not args.quiet,
+                        jobs=args.jobs)
     except (ValueError, TypeError) as exc:
         parser.error(str(exc))
     graded = sum(e["status"] == "graded" for e in entries)
