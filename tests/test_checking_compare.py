@@ -261,11 +261,11 @@ def test_text_inside_a_list_is_not_parsed():
 
 
 def test_feedback_is_reproducible_and_fast():
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: other processes on the machine do not count
     a = compare(ARM_M + sp.eye(2) * g, ARM_M)
     b = compare(ARM_M + sp.eye(2) * g, ARM_M)
     assert a == b
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 1.0
 
 
 def test_feedback_display():

@@ -192,3 +192,15 @@ def test_steady_state_amplitude_matches_a_long_simulation():
     (A, B), *_ = np.linalg.lstsq(basis, tr.q[:, 0], rcond=None)
     assert np.max(np.abs(basis @ [A, B] - tr.q[:, 0])) < 1e-8  # a pure sinusoid at w
     assert np.hypot(A, B) == pytest.approx(X, rel=1e-8)
+
+
+def test_generic_diagnoses_and_notebook_symbols():
+    x = rd.dynamicsymbols("x")
+    m, k, c, F0, w = sp.symbols("m k c F0 w", positive=True)
+    ex = rd.checking.exercises("02")
+    fb = ex.steady_state_amplitude.check(F0 / sp.sqrt((k - m * w**2) ** 2))
+    assert not fb.passed and "damp" in fb.message
+    fb = ex.damped_eom.check(m * x.diff(rd.t, 2) + c * x.diff(rd.t) + k * x + sp.Symbol("b"))
+    assert fb.diagnosis == "unknown symbol" and "F0, c, k, m, w and x(t)" in fb.message
+    fb = ex.spring_mass_eom.check(m * x.diff(rd.t, 2) + k * sp.Function("y")(rd.t))
+    assert fb.diagnosis == "unknown symbol" and "uses y(t)" in fb.message

@@ -266,3 +266,24 @@ def test_holding_torque_expected_holds_the_arm_still_and_less_does_not():
     assert np.max(np.abs(held.q[:, 0] - angle)) < 1e-9
     weak = rd.simulate(arm, [angle], [0.0], (0, 2), tau=[0.99 * tau])
     assert np.max(np.abs(weak.q[:, 0] - angle)) > 1e-3
+
+
+# -- the generic diagnoses and the symbols of the notebook ---------------------------------------
+
+@pytest.mark.parametrize("name, answer, fragment", [
+    ("pivot_inertia", I + m * l**2, "link length l appears where the centre-of-mass distance r"),
+    ("natural_frequency", sp.sqrt(m * g * l / (I + m * l**2)), "link length l appears"),
+    ("pendulum_eom", m * l**2 * thdd + m * g * l * th, "small-angle approximation"),
+    ("pendulum_eom", m * l**2 * thdd + I * thdd + m * g * l * sp.sin(th), "differs"),
+])
+def test_generic_diagnoses(name, answer, fragment):
+    fb = getattr(ex, name).check(answer)
+    assert not fb.passed and fragment in fb.message, fb.message
+
+
+def test_unknown_symbols_are_named_with_the_notebook_symbols():
+    fb = ex.pivot_inertia.check(I + m * r**2 + sp.Symbol("tau"))
+    assert fb.status == "invalid" and fb.diagnosis == "unknown symbol"
+    assert "uses tau" in fb.message and "I, g, l, m and r" in fb.message
+    # t cancels here: no unknown symbol
+    assert ex.pivot_inertia.check(I + m * r**2 * (sp.sin(t)**2 + sp.cos(t)**2)).passed

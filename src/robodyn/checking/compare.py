@@ -614,7 +614,7 @@ def _names(symbols, funcs):
     """How the exercise's symbols are listed to a student: 'I, g, m and theta(t)'."""
     shown = sorted({str(f) for f in funcs if isinstance(f, AppliedUndef)})
     t_in_funcs = any(isinstance(f, AppliedUndef) and sp.Symbol("t") in f.args for f in funcs)
-    shown = sorted(s.name for s in symbols if not (t_in_funcs and s.name == "t")) + shown
+    shown = sorted({s.name for s in symbols if not (t_in_funcs and s.name == "t")}) + shown
     if not shown:
         return "numbers only"
     return shown[0] if len(shown) == 1 else ", ".join(shown[:-1]) + " and " + shown[-1]
