@@ -458,6 +458,8 @@ def _run_worker(spec_path):
     answers = {}
     if Path(spec["dump"]).exists() and not dead:
         try:
+            if Path(spec["dump"]).stat().st_size > 64 * _MAX_SREPR:
+                raise ValueError("too large")
             answers = json.loads(Path(spec["dump"]).read_text(encoding="utf-8"))
         except Exception:
             result["reason"] = result["reason"] or "the answers could not be read back"
@@ -479,6 +481,8 @@ def _run_worker(spec_path):
                   "message": result["reason"] or "not graded"}
         else:
             data = answers.get(variable, {"kind": "missing"})
+            if not isinstance(data, dict):
+                data = {"kind": "other", "type": "value"}
             feedback = exercise.check(decode(data))
             message = feedback.message
             if data.get("kind") == "missing":
