@@ -320,3 +320,11 @@ def test_score_of_a_vector_or_matrix_is_the_fraction_of_right_entries():
     fb = compare(ARM_M.applyfunc(lambda e: -e), ARM_M)
     assert fb.score == 0.0 and fb.diagnosis == "sign"
     assert compare(ARM_M, ARM_M).score == 1.0
+
+
+def test_entries_of_an_equation_written_with_the_sides_swapped():
+    wrong = -G_VEC.copy()
+    wrong[1] = 2 * wrong[1]
+    fb = compare(wrong, G_VEC, up_to_sign=True)
+    assert not fb.passed and fb.score == 0.5
+    assert "row 2: twice the right value" in fb.message and "row 1" not in fb.message

@@ -236,3 +236,20 @@ def test_command_line_help_and_bad_options(tmp_path):
                            str(tmp_path / "g.csv"), "--timeout", "-1"], env=env,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "notebook_timeout must be a positive number" in done.stderr
+
+
+def test_progress_and_bad_arguments(tmp_path, capsys):
+    (tmp_path / "broken.ipynb").write_text("not json at all")
+    (tmp_path / "unknown.ipynb").write_text(json.dumps(nbformat.v4.new_notebook()))
+    entries = grade([tmp_path], tmp_path / "g.csv")
+    err = capsys.readouterr().err
+    assert "[1/2] broken.ipynb: 0/0 (not a valid notebook" in err
+    assert "[2/2] unknown.ipynb: 0/0 (could not tell which lecture" in err
+    assert [e["status"] for e in entries] == ["not graded", "not graded"]
+    assert (tmp_path / "g.json").exists()
+    with pytest.raises(TypeError, match="submissions must be a list of paths"):
+        grade(3, tmp_path / "g.csv")
+    with pytest.raises(ValueError, match="jobs must be a positive whole number, got 0"):
+        grade([tmp_path], tmp_path / "g.csv", jobs=0)
+    with pytest.raises(ValueError, match="cell_timeout must be a positive number"):
+        grade([tmp_path], tmp_path / "g.csv", cell_timeout="long")

@@ -745,7 +745,9 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
         if np.all(np.isfinite(values)) and not _close(values, e_vals, rtol) and matches(values):
             return fail(f"Not yet: {message}", diagnosis)
     if parts > 1:
-        right, details = _entry_details(a_vals, e_vals, _shape(exp), rtol)
+        flip = up_to_sign and np.sum(_entry_close(a_vals, -e_vals, rtol)) > np.sum(
+            _entry_close(a_vals, e_vals, rtol))
+        right, details = _entry_details(a_vals, -e_vals if flip else e_vals, _shape(exp), rtol)
         bad = parts - right
         return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
                     f"{'; '.join(details[:6])}.", "entries")
