@@ -690,6 +690,9 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     out = Path(out)
     report = Path(report) if report else out.with_suffix(".json")
     key = answer_key(lectures_dir)
+    if not key and progress:
+        print("warning: no instructor lecture notebooks found (pass --lectures): the answer "
+              "variables are read from each submission's own check cells", file=sys.stderr)
     files = _submissions(submissions)
     python = python or sys.executable
     entries, written = {}, _write(out, report, [])
