@@ -184,6 +184,7 @@ def test_corpus_sizes():
     (_tweak(ARM_C, 0, 1, -H * q1d), ARM_C, "entries", "(1, 2)"),
     (_tweak(ARM_C, 1, 0, -H * q1d), ARM_C, "entries", "(2, 1): the wrong sign"),
     (_tweak(ARM_C, 0, 1, -H * (q1d + q2d) / 2), ARM_C, "entries", "(1, 2): half"),
+    (ARM_G.subs(g, 9.81), ARM_G, "number for g", "keep g as the symbol"),
 ])
 def test_matrix_mistakes_are_named(answer, expected, diagnosis, words):
     fb = compare(answer, expected, symbols=ALL)

@@ -411,6 +411,9 @@ def _generic_mistakes(exp, points, known):
         yield ("gravity sign", "the gravity terms have the wrong sign: check the sign of V in "
                "L = T − V, and which way gravity pulls.", xr({g: -g}))
         yield ("gravity missing", "the gravity terms are missing.", xr({g: 0}))
+        for value in (9.81, 9.8, 9.80665, 10):
+            yield ("number for g", "keep g as the symbol g: the exercise asks for a formula, "
+                   "not for numbers.", xr({g: sp.Float(value)}))
     damping = [s for name, s in symbols.items() if _DAMPING.match(name)]
     if damping:
         names = " and ".join(sorted(c.name for c in damping))
@@ -732,8 +735,8 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     if _shape(exp) not in ((), (1, 1)) and exp.rows == exp.cols and matches(
             points.values(exp.T)):
         return fail("Not yet: your matrix is the transpose of the right one (rows and "
-                    "columns swapped: entry (i, j) of row i multiplies the j-th rate or "
-                    "acceleration).", "transposed")
+                    "columns swapped): row i belongs to joint i, and column j multiplies the "
+                    "j-th rate.", "transposed")
     for diagnosis, message, values in _generic_mistakes(exp, points, known):
         if time.perf_counter() > deadline:
             break
@@ -749,7 +752,8 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
             _entry_close(a_vals, e_vals, rtol))
         right, details = _entry_details(a_vals, -e_vals if flip else e_vals, _shape(exp), rtol)
         bad = parts - right
-        return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
+        return fail(f"Not yet: {bad} of {parts} entries {'differs' if bad == 1 else 'differ'} "
+                    "from the right answer: "
                     f"{'; '.join(details[:6])}.", "entries")
     return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
                 "symbols.", None)
