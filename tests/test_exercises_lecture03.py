@@ -132,7 +132,8 @@ def test_pivot_inertia_accepts_right_answers():
     (m * r**2, "point mass"),
     (I - m * r**2, "added, never subtracted"),
     (I + m * r, "units"),
-    (I + m * r**2 / 2, "differs from the right answer"),
+    (I + m * r**2 / 2, "one term is half what it should be"),
+    (I + m * r**3 / 2, "differs from the right answer"),
 ])
 def test_pivot_inertia_rejects_mistakes_with_their_hint(answer, fragment):
     fb = ex.pivot_inertia.check(answer)

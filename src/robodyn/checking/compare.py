@@ -390,45 +390,56 @@ def _small_angle(expr, second_order):
 
 
 def _generic_mistakes(exp, points, known):
-    """Yield (diagnosis, message, values) for the usual wrong versions of `exp`.
+    """Yield (diagnosis, message, values) for the usual wrong versions of `exp`, cheapest
+    and likeliest first.
 
-    `values` is the wrong expression (evaluated by the caller, on the fast path only) or
-    its values already.
+    `values` is the wrong expression (evaluated by the caller, on the fast path only), its
+    values already, or a function returning them. Most variants only change the values
+    given to symbols (g -> -g, r2 -> l1), so they cost one evaluation and no sympy work.
     """
     fast = points.fast_values
     entries = _entries(exp)
     times = {a for e in entries for f in e.atoms(AppliedUndef) for a in f.args}
     symbols = {s.name: s for e in entries for s in e.free_symbols if s not in times}
-    every = dict(symbols)
-    every.update({s.name: s for s in known if s not in times})
+    every = {s.name: s for s in known if s not in times and s in points.env}
+    every.update(symbols)
 
-    def xr(rule):
-        return exp.xreplace(rule) if not isinstance(exp, sp.MatrixBase) else \
-            exp.applyfunc(lambda e: e.xreplace(rule))
+    def sub(change):
+        """The values of exp with some symbols given other values: {symbol: values}."""
+        def evaluate():
+            env = dict(points.env)
+            env.update(change)
+            return fast(exp, env)
+        return evaluate
 
+    env = points.env
     if "g" in symbols:
         g = symbols["g"]
         yield ("gravity sign", "the gravity terms have the wrong sign: check the sign of V in "
-               "L = T − V, and which way gravity pulls.", xr({g: -g}))
-        yield ("gravity missing", "the gravity terms are missing.", xr({g: 0}))
+               "L = T − V, and which way gravity pulls.", sub({g: -env[g]}))
+        yield ("gravity missing", "the gravity terms are missing.", sub({g: 0 * env[g]}))
         for value in (9.81, 9.8, 9.80665, 10):
             yield ("number for g", "keep g as the symbol g: the exercise asks for a formula, "
-                   "not for numbers.", xr({g: sp.Float(value)}))
+                   "not for numbers.", sub({g: 0 * env[g] + value}))
     damping = [s for name, s in symbols.items() if _DAMPING.match(name)]
     if damping:
         names = " and ".join(sorted(c.name for c in damping))
         yield ("damping sign", f"the damping terms (those with {names}) have the wrong sign: a "
                "damper's force opposes the velocity (Q = −c q̇ on the right-hand side of the "
-               "Euler–Lagrange equation).", xr({c: -c for c in damping}))
+               "Euler–Lagrange equation).", sub({c: -env[c] for c in damping}))
         yield ("damping missing", f"the damping terms (those with {names}) are missing.",
-               xr({c: 0 for c in damping}))
-    if any(e.has(sp.sin, sp.cos) for e in entries):
-        yield ("sin for cos", "sin and cos are swapped: check from which line the angle is "
-               "measured.", _map(exp, _trig_swap))
-        for order in (False, True):
-            yield ("small angle", "that is the small-angle approximation (sin θ ≈ θ, "
-                   "cos θ ≈ 1); the exercise asks for the exact form.",
-                   _map(exp, lambda e, o=order: _small_angle(e, o)))
+               sub({c: 0 * env[c] for c in damping}))
+    # the velocity-product terms (Coriolis, centripetal): rates scaled by s, f(s) quadratic
+    rates = [f for f in env if isinstance(f, sp.Derivative) and f.derivative_count == 1
+             and any(e.has(f) for e in entries)]
+    if rates:
+        plus, zero, minus = (sub({f: factor * env[f] for f in rates})() for factor in (1, 0, -1))
+        quadratic = (plus - 2 * zero + minus) / 2
+        if np.max(np.abs(quadratic)) > 1e-9 * max(np.max(np.abs(plus)), 1e-300):
+            for factor, words in [(0, "are missing"), (0.5, "are half what they should be"),
+                                  (2, "are twice what they should be")]:
+                yield ("coriolis", "the Coriolis and centripetal terms (the products of the "
+                       f"rates, q̇_i q̇_j) {words}.", plus - (1 - factor) * quadratic)
     # the inertia about the wrong point: I_i without (or with an extra) m_i r_i²
     for name, inertia in symbols.items():
         match = _FAMILY.match(name) if name != "I" else None
@@ -438,15 +449,16 @@ def _generic_mistakes(exp, points, known):
         mass, dist = every.get(f"m{index}"), every.get(f"r{index}")
         if mass is None or dist is None:
             continue
+        parallel = env[mass] * env[dist] ** 2
         yield ("inertia point", "the inertia is taken about the wrong point: "
                f"{name} is the inertia about the centre of mass, and the inertia about the "
                "joint adds the mass times the squared distance (parallel-axis theorem).",
-               xr({inertia: inertia - mass * dist**2}))
+               sub({inertia: env[inertia] - parallel}))
         yield ("inertia point", "the inertia is taken about the wrong point: the "
                f"parallel-axis term is counted twice ({name} is already the inertia about the "
                "centre of mass, and the mass times the squared distance is added once).",
-               xr({inertia: inertia + mass * dist**2}))
-    # one family of symbols where another belongs (l1, l2 for r1, r2), then single swaps
+               sub({inertia: env[inertia] + parallel}))
+    # one family of symbols where another belongs (l1, l2 for r1, r2)
     families = {}
     for name, s in every.items():
         match = _FAMILY.match(name)
@@ -460,31 +472,66 @@ def _generic_mistakes(exp, points, known):
             k = common[0]
             yield ("swapped symbols", _swap_message(wrong[k].name, right[k].name)[:-1]
                    + f", and likewise for the other links ({wrong_key} for {right_key}).",
-                   xr({right[k]: wrong[k] for k in common}))
+                   sub({right[k]: env[wrong[k]] for k in common}))
+    if any(e.has(sp.sin, sp.cos) for e in entries):
+        yield ("sin for cos", "sin and cos are swapped: check from which line the angle is "
+               "measured.", _map(exp, _trig_swap))
+        for order in (False, True):
+            yield ("small angle", "that is the small-angle approximation (sin θ ≈ θ, "
+                   "cos θ ≈ 1); the exercise asks for the exact form.",
+                   _map(exp, lambda e, o=order: _small_angle(e, o)))
+    # one symbol where another belongs
     count = 0
     for right in sorted(symbols):
         for wrong in sorted(every):
-            if wrong == right or count >= 80:
+            if wrong == right or count >= 120:
                 continue
             count += 1
             yield ("swapped symbols", _swap_message(wrong, right),
-                   xr({symbols[right]: every[wrong]}))
-    # the velocity-product terms (Coriolis, centripetal): rates scaled by s, f(s) quadratic
-    rates = [f for f in points.env if isinstance(f, sp.Derivative) and f.derivative_count == 1
-             and any(e.has(f) for e in entries)]
-    if rates:
-        def scaled(factor):
-            env = dict(points.env)
-            for f in rates:
-                env[f] = points.env[f] * factor
-            return fast(exp, env)
-        plus, zero, minus = scaled(1), scaled(0), scaled(-1)
-        quadratic = (plus - 2 * zero + minus) / 2
-        if np.max(np.abs(quadratic)) > 1e-9 * max(np.max(np.abs(plus)), 1e-300):
-            for factor, words in [(0, "are missing"), (0.5, "are half what they should be"),
-                                  (2, "are twice what they should be")]:
-                yield ("coriolis", "the Coriolis and centripetal terms (the products of the "
-                       f"rates, q̇_i q̇_j) {words}.", plus - (1 - factor) * quadratic)
+                   sub({symbols[right]: env[every[wrong]]}))
+    # one term of one entry dropped, halved, doubled or with its sign flipped
+    yield from _term_mistakes(exp, points)
+
+
+def _terms(expr):
+    """The terms of an entry: its own, and those of its expansion when that is small."""
+    found = list(sp.Add.make_args(expr))
+    found = found if len(found) > 1 else []
+    if _count_nodes(expr, 200) <= 200:
+        found += [a for a in sp.Add.make_args(sp.expand(expr)) if a not in found]
+    return found if len(found) > 1 else []
+
+
+def _term_mistakes(exp, points):
+    """(diagnosis, message, values) for one term of one entry changed; the values come
+    from a function that evaluates the changed entry only."""
+    matrix = isinstance(exp, sp.MatrixBase)
+    entries = _entries(exp)
+    cols = exp.cols if matrix else 1
+    base = points.fast_values(exp)
+    count = 0
+
+    def values(k, new):
+        out = base.copy()
+        out[:, k] = points.fast_values(new)[:, 0]
+        return out
+
+    for k, entry in enumerate(entries):
+        where = ""
+        if matrix:
+            i, j = divmod(k, cols)
+            where = f"in row {i + 1}, " if cols == 1 else f"in entry ({i + 1}, {j + 1}), "
+        for term in _terms(entry):
+            for change, words in [(-term, "one term is missing"),
+                                  (term, "one term is twice what it should be (a missing ½?)"),
+                                  (-term / 2, "one term is half what it should be (an extra "
+                                              "½?)"),
+                                  (-2 * term, "one term has the wrong sign")]:
+                count += 1
+                if count > 160:
+                    return
+                yield ("term", f"{where}{words}.",
+                       lambda k=k, new=entry + change: values(k, new))
 
 
 def _map(obj, fn):
@@ -741,7 +788,9 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
         if time.perf_counter() > deadline:
             break
         try:
-            if not isinstance(values, np.ndarray):
+            if callable(values):
+                values = values()
+            elif not isinstance(values, np.ndarray):
                 values = points.fast_values(values)
         except Exception:  # a candidate that cannot be evaluated quickly is skipped
             continue
