@@ -620,7 +620,7 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
 
 
 def _rows(entries):
-    columns = ["file", "lecture", "status", "score", "max_score", "reason"]
+    columns = ["file", "lecture", "status", "score", "max_score", "reason", "path"]
     exercise_columns = []
     for e in entries:
         for name in e["exercises"]:
@@ -630,6 +630,7 @@ def _rows(entries):
     rows = []
     for e in entries:
         row = {c: e.get(c, "") for c in columns}
+        row["path"] = e["submission"]
         for name, fb in e["exercises"].items():
             row[f"{e['lecture']}.{name}"] = fb["score"]
         rows.append(row)
