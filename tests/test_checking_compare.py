@@ -332,3 +332,33 @@ def test_entries_of_an_equation_written_with_the_sides_swapped():
     fb = compare(wrong, G_VEC, up_to_sign=True)
     assert not fb.passed and fb.score == 0.5
     assert "row 2: twice the right value" in fb.message and "row 1" not in fb.message
+
+
+def test_each_kind_of_non_answer_gets_its_own_plain_message():
+    class Raises:
+        def _sympy_(self):
+            raise ZeroDivisionError("boom")
+
+    class Bad(sp.Function):  # a function of the student's that raises when evaluated
+        @classmethod
+        def eval(cls, x):
+            if x.is_Number:
+                raise ZeroDivisionError("boom")
+
+    kinds = {"none": None, "placeholder": NOT_ATTEMPTED, "string": "m*g*l",
+             "function": lambda: PEND_EOM, "dict": {"eom": PEND_EOM}, "nan": float("nan"),
+             "shape": sp.Matrix([PEND_EOM, PEND_EOM]), "unknown": PEND_EOM + sp.Symbol("tau"),
+             "raises": Raises(), "evaluation raises": PEND_EOM + Bad(th),
+             "huge": sp.Add(*[m**j for j in range(1, 8000)], evaluate=False)}
+    messages = {kind: compare(answer, PEND_EOM).message for kind, answer in kinds.items()}
+    assert messages["none"] == messages["placeholder"]  # both: not attempted yet
+    del messages["placeholder"]
+    assert len(set(messages.values())) == len(messages), messages
+    assert "Not attempted yet" in messages["none"] and "string" in messages["string"]
+    assert "function" in messages["function"] and "dict" in messages["dict"]
+    assert "NaN" in messages["nan"] and "a column of 2" in messages["shape"]
+    assert "tau" in messages["unknown"] and "is a Raises" in messages["raises"]
+    assert "could not be checked (ZeroDivisionError)" in messages["evaluation raises"]
+    assert "very large" in messages["huge"]
+    for message in messages.values():
+        assert "Traceback" not in message and "\n" not in message
