@@ -16,9 +16,15 @@ matrix, the sign of the gravity terms (symbol ``g``), a missing damping term or
 its sign (``c``, ``c1``, ``b``...), sin for cos, the small-angle form, one
 symbol where another belongs (``l1`` where ``r1`` belongs), the inertia about the
 wrong point (``I`` vs ``I + m r²``), the velocity-product (Coriolis and
-centripetal) terms dropped, halved or doubled, and, entry by entry for a
-matrix, which entries are off and how (with a score). A message never shows the
-expected answer.
+centripetal) terms dropped, halved or doubled, a number put in for g, one term
+(of one entry) dropped, halved, doubled or with its sign flipped, and, entry by
+entry for a matrix, which entries are off and how (with a score: the fraction of
+entries right). A message never shows the expected answer.
+
+An exercise module (``lectureNN.py``) lists only the mistakes these do not cover,
+with its own words; ``symbols=`` names the symbols its notebook defines, so that an
+answer using them is compared (and, when wrong, diagnosed) instead of being told
+that it uses a symbol the exercise does not know.
 
 Example:
     >>> import sympy as sp
