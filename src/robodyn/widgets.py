@@ -8,8 +8,8 @@ Example:
     >>> import robodyn as rd
     >>> ex = rd.widgets.explore(rd.models.pendulum(), {'m': 1.0, 'l': 1.0, 'g': 9.81},
     ...                         q0=[1.0], t_end=5.0)
-    >>> sorted(ex.sliders)[:2]
-    ['l', 'm']
+    >>> sorted(ex.sliders)
+    ['g', 'l', 'm', 'q0[0]']
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import numpy as np
 from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
 from .numeric import bind_parameters
-from .plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
+from .plotting import coordinate_label, plot_arm, plot_energy, plot_phase, plot_time_series
 from .simulate import simulate
 
 __all__ = ["Explorer", "explore"]
@@ -33,7 +33,8 @@ __all__ = ["Explorer", "explore"]
 _PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
           "qd": lambda tr, ax: plot_time_series(tr, "qd", ax),
           "energy": lambda tr, ax: plot_energy(tr, ax),
-          "phase": lambda tr, ax: plot_phase(tr, 0, ax)}
+          "phase": lambda tr, ax: plot_phase(tr, 0, ax),
+          "arm": lambda tr, ax: plot_arm(tr, ax=ax)}
 
 
 class Explorer:
@@ -120,18 +121,27 @@ class Explorer:
                         rtol=1e-8, atol=1e-10)
 
     def figure(self):
-        """A new figure of the current simulation (closed from pyplot: the caller owns it)."""
+        """The figure of the current simulation, redrawn in place (closed from pyplot)."""
         self.trajectory = self.simulate()
-        fig, axes = plt.subplots(1, len(self.plots), figsize=(4.2 * len(self.plots), 3.0),
-                                 layout="constrained", squeeze=False)
-        for ax, p in zip(axes[0], self.plots, strict=True):
+        if getattr(self, "_figure", None) is None:
+            k = len(self.plots)
+            fig, axes = plt.subplots(1, k, figsize=(4.2 * k, 3.0), squeeze=False)
+            # a fixed layout: re-running a layout engine on every slider move is slow
+            fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17,
+                                top=0.95, wspace=0.3)
+            plt.close(fig)
+            self._figure, self._axes = fig, list(axes[0])
+        for ax, p in zip(self._axes, self.plots, strict=True):
+            ax.clear()
             _PLOTS[p](self.trajectory, ax)
-        plt.close(fig)
-        return fig
+        return self._figure
 
     def update(self):
         """Re-simulate and redraw into the widget's output area."""
-        fig = self._figure = self.figure()
+        fig = self.figure()
+        from IPython import get_ipython
+        if get_ipython() is None:  # plain Python: no notebook to show it in
+            return
         with self.output:
             self.output.clear_output(wait=True)
             from IPython.display import display
@@ -159,7 +169,8 @@ def explore(system, params, q0=None, qd0=None, t_end=10.0, vary=None,
         t_end: simulated time span [s].
         vary: which parameters get sliders, as a list of names or a dict
             name -> (min, max); default: all, from 0 to three times the value.
-        plots: any of 'q', 'qd', 'energy', 'phase'.
+        plots: any of 'q', 'qd', 'energy', 'phase', and 'arm' (snapshots of a pendulum
+            or planar arm).
         tau: actuator forces, as for `rd.simulate`.
 
     Example:
