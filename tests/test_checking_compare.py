@@ -133,11 +133,11 @@ def test_wrong_entry_is_located():
     wrong = ARM_M.copy()
     wrong[1, 0] = m * l ** 2 * (1 - sp.cos(q2))
     fb = fails(wrong, ARM_M)
-    assert fb.diagnosis == "term" and "in entry (2, 1), one term has the wrong sign" in fb.message
+    assert fb.diagnosis == "term" and "one term of entry (2, 1) has the wrong sign" in fb.message
     wrong[1, 0] = m * l ** 2 * (1 + sp.sin(q2))
     fb = fails(wrong, ARM_M)
     assert fb.diagnosis == "entries" and "(2, 1)" in fb.message
-    assert "1 of 4 entries differs" in fb.message
+    assert "1 of 4 entries differ" in fb.message
     assert fb.score == 0.75 and "Score: 3/4" in fb.message
     wrong_g = sp.Matrix([G_VEC[0], m * g * l * sp.sin(q1 + q2)])
     fb = fails(wrong_g, G_VEC)

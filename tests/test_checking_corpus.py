@@ -181,12 +181,13 @@ def test_corpus_sizes():
     (ARM_M * sp.Matrix([q1.diff(t, 2), q2.diff(t, 2)]) - ARM_G,
      ARM_M * sp.Matrix([q1.diff(t, 2), q2.diff(t, 2)]) + ARM_G, "gravity sign", "gravity"),
     (ARM_G.applyfunc(lambda e: e.replace(sp.cos, sp.sin)), ARM_G, "sin for cos", "sin and cos"),
-    (_tweak(ARM_C, 0, 1, -H * q1d), ARM_C, "term", "in entry (1, 2), one term is missing"),
+    (_tweak(ARM_C, 0, 1, -H * q1d), ARM_C, "term", "one term of entry (1, 2) is missing"),
     (_tweak(ARM_C, 0, 1, -H * q1d * q2d), ARM_C, "entries",
-     "1 of 4 entries differs from the right answer: (1, 2)."),
+     "1 of 4 entries differ from the right answer: (1, 2)."),
     (_tweak(ARM_C, 1, 0, -H * q1d), ARM_C, "entries", "(2, 1): the wrong sign"),
     (_tweak(ARM_C, 0, 1, -H * (q1d + q2d) / 2), ARM_C, "entries", "(1, 2): half"),
-    (_tweak(ARM_M, 0, 0, ARM_M[0, 0] + m2 * l1**2), ARM_M, "term", "(1, 1), one term is twice"),
+    (_tweak(ARM_M, 0, 0, ARM_M[0, 0] + m2 * l1**2), ARM_M, "term",
+     "one term of entry (1, 1) is twice"),
     (ARM_G.subs(g, 9.81), ARM_G, "number for g", "keep g as the symbol"),
 ])
 def test_matrix_mistakes_are_named(answer, expected, diagnosis, words):

@@ -425,8 +425,8 @@ def _generic_mistakes(exp, points, known):
                "L = T − V, and which way gravity pulls.", sub({g: -env[g]}))
         yield ("gravity missing", "the gravity terms are missing.", sub({g: 0 * env[g]}))
         for value in (9.81, 9.8, 9.80665, 10):
-            yield ("number for g", "keep g as the symbol g: the exercise asks for a formula, "
-                   "not for numbers.", sub({g: 0 * env[g] + value}))
+            yield ("number for g", "a number was put in for g: keep g as the symbol g, the "
+                   "exercise asks for a formula.", sub({g: 0 * env[g] + value}))
     damping = [s for name, s in symbols.items() if _DAMPING.match(name)]
     if damping:
         names = " and ".join(sorted(c.name for c in damping))
@@ -483,8 +483,8 @@ def _generic_mistakes(exp, points, known):
         yield ("sin for cos", "sin and cos are swapped: check from which line the angle is "
                "measured.", _map(exp, _trig_swap))
         for order in (False, True):
-            yield ("small angle", "that is the small-angle approximation (sin θ ≈ θ, "
-                   "cos θ ≈ 1); the exercise asks for the exact form.",
+            yield ("small angle", "the small-angle approximation was used (sin θ ≈ θ, "
+                   "cos θ ≈ 1), but the exercise asks for the exact form.",
                    _map(exp, lambda e, o=order: _small_angle(e, o)))
     # one symbol where another belongs
     count = 0
@@ -526,17 +526,16 @@ def _term_mistakes(exp, points):
         where = ""
         if matrix:
             i, j = divmod(k, cols)
-            where = f"in row {i + 1}, " if cols == 1 else f"in entry ({i + 1}, {j + 1}), "
+            where = f" of row {i + 1}" if cols == 1 else f" of entry ({i + 1}, {j + 1})"
         for term in _terms(entry):
-            for change, words in [(-term, "one term is missing"),
-                                  (term, "one term is twice what it should be (a missing ½?)"),
-                                  (-term / 2, "one term is half what it should be (an extra "
-                                              "½?)"),
-                                  (-2 * term, "one term has the wrong sign")]:
+            for change, words in [(-term, "is missing"),
+                                  (term, "is twice what it should be (a missing ½?)"),
+                                  (-term / 2, "is half what it should be (an extra ½?)"),
+                                  (-2 * term, "has the wrong sign")]:
                 count += 1
                 if count > 160:
                     return
-                yield ("term", f"{where}{words}.",
+                yield ("term", f"one term{where} {words}.",
                        lambda k=k, new=entry + change: values(k, new))
 
 
@@ -801,14 +800,15 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
         except Exception:  # a candidate that cannot be evaluated quickly is skipped
             continue
         if np.all(np.isfinite(values)) and not _close(values, e_vals, rtol) and matches(values):
-            return fail(f"Not yet: {message}", diagnosis)
+            # a generic diagnosis is inferred, not listed: it says so
+            return fail(f"Not yet: {what} differs from the right answer; it looks as if "
+                        f"{message}", diagnosis)
     if parts > 1:
         flip = up_to_sign and np.sum(_entry_close(a_vals, -e_vals, rtol)) > np.sum(
             _entry_close(a_vals, e_vals, rtol))
         right, details = _entry_details(a_vals, -e_vals if flip else e_vals, _shape(exp), rtol)
         bad = parts - right
-        return fail(f"Not yet: {bad} of {parts} entries {'differs' if bad == 1 else 'differ'} "
-                    "from the right answer: "
+        return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
                     f"{'; '.join(details[:6])}.", "entries")
     return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
                 "symbols.", None)
