@@ -774,9 +774,10 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     def matches(values):
         return _close(a_vals, values, rtol) or (up_to_sign and _close(a_vals, -values, rtol))
 
-    for hint, w in wrong.items():
+    for hint, w in wrong.items():  # the exercise's own words, as they are
         if matches(points.values(w)):
-            return fail(f"Not yet: {hint}", hint)
+            return Feedback(False, f"Not yet: {hint}", status="incorrect",
+                            score=right / parts if parts > 1 else 0.0, diagnosis=hint)
     nonzero = np.max(np.abs(e_vals)) > 0
     if nonzero and _close(a_vals, -e_vals, rtol):
         return fail("Not yet: the sign of your whole answer is flipped.", "sign")
