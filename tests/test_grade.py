@@ -18,6 +18,7 @@ import sympy as sp
 
 from robodyn.checking import compare
 from robodyn.checking.grade import answer_key, decode, grade, parse_srepr
+from robodyn.checking.release import release_notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 LECTURE = ROOT / "lectures" / "03_pendulum.ipynb"
@@ -61,12 +62,8 @@ def batch(tmp_path_factory):
     _solution(wrong, "answer_inertia", "answer_inertia = I")
     _write(folder, "02_wrong.ipynb", wrong)
 
-    blank = copy.deepcopy(base)
-    for cell in blank.cells:
-        if "solution" in cell.metadata.get("tags", []):
-            variable = cell.source.split("=")[0].strip()
-            cell.source = f"{variable} = rd.checking.NOT_ATTEMPTED  # your answer here"
-            cell.metadata["tags"] = ["placeholder"]
+    blank = release_notebook(base)  # the student copy, by the release tool
+    assert any("placeholder" in c.metadata.get("tags", []) for c in blank.cells)
     _write(folder, "03_blank.ipynb", blank)
 
     (folder / "04_invalid.ipynb").write_text('{"cells": [ this is not json')
