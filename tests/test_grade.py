@@ -190,11 +190,22 @@ def test_forged_grades_file_is_restored_and_flagged(batch):
     # the CSV read back is the grader's, with all ten rows (see the first test)
 
 
-def test_answer_key_comes_from_the_instructor_notebooks():
+def test_answer_key_comes_from_the_instructor_notebooks(tmp_path):
     key = answer_key(ROOT / "lectures")
     assert key["03"] == {"pendulum_eom": "answer_eom", "pivot_inertia": "answer_inertia",
                          "natural_frequency": "answer_omega", "holding_torque": "answer_hold"}
     assert key["01"]["forward_or_inverse"] == "answer_kind"
+    # an exercise checked on a worked wrong example first: the solution cell's variable wins
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell('ex = rd.checking.exercises("04")'),
+                nbformat.v4.new_code_cell("example = 1\nex.mass_matrix.check(example)"),
+                nbformat.v4.new_code_cell("answer_M = 2"),
+                nbformat.v4.new_code_cell("ex.mass_matrix.check(answer_M)")]
+    nb.cells[2].metadata["tags"] = ["solution"]
+    folder = tmp_path / "lectures"
+    folder.mkdir()
+    nbformat.write(nb, folder / "04_x.ipynb")
+    assert answer_key(folder) == {"04": {"mass_matrix": "answer_M"}}
     with pytest.raises(ValueError, match="lectures_dir must be a folder"):
         answer_key(ROOT / "no such folder")
 

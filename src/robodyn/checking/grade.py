@@ -83,12 +83,25 @@ def _lecture_of(nb):
     return found
 
 
+_ASSIGNED = re.compile(r"^([A-Za-z_]\w*)\s*=(?!=)", re.MULTILINE)
+
+
 def _checks_of(nb):
-    """{exercise name: variable} from the ``ex.<name>.check(<variable>)`` cells."""
+    """{exercise name: variable} from the ``ex.<name>.check(<variable>)`` cells.
+
+    When an exercise is checked on several variables (a worked wrong example first, then
+    the answer), the variable assigned in a ``solution`` (or ``placeholder``) cell wins.
+    """
+    answers = set()
+    for cell in _code_cells(nb):
+        tags = cell.get("metadata", {}).get("tags", [])
+        if "solution" in tags or "placeholder" in tags:
+            answers.update(_ASSIGNED.findall(_source(cell)))
     key = {}
     for cell in _code_cells(nb):
         for name, variable in _CHECK.findall(_source(cell)):
-            key.setdefault(name, variable)
+            if name not in key or (variable in answers and key[name] not in answers):
+                key[name] = variable
     return key
 
 
