@@ -261,3 +261,28 @@ def test_progress_and_bad_arguments(tmp_path, capsys):
         grade([tmp_path], tmp_path / "g.csv", jobs=0)
     with pytest.raises(ValueError, match="cell_timeout must be a positive number"):
         grade([tmp_path], tmp_path / "g.csv", cell_timeout="long")
+
+
+def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch):
+    grading = sys.modules["robodyn.checking.grade"]
+    marker = tmp_path / "library"
+    marker.write_text("the library as it was")
+    monkeypatch.setattr(grading, "_library_digest", marker.read_text)
+    grade_one = grading._grade_one
+
+    def grade_and_tamper(path, *args):
+        entry = grade_one(path, *args)
+        if Path(path).name == "b.ipynb":  # as if b had rewritten the library
+            marker.write_text("changed")
+        return entry
+
+    monkeypatch.setattr(grading, "_grade_one", grade_and_tamper)
+    folder = tmp_path / "subs"
+    folder.mkdir()
+    for name in ("a.ipynb", "b.ipynb", "c.ipynb"):
+        (folder / name).write_text("{")
+    entries = grade([folder], tmp_path / "g.csv", progress=False)
+    reasons = [e["reason"] for e in entries]
+    assert "not a valid notebook" in reasons[0] and "library" not in reasons[0]
+    assert "library files changed while this submission ran" in reasons[1]
+    assert reasons[2].startswith("not graded: the grader's library files were changed")

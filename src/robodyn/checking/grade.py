@@ -25,7 +25,16 @@ How a submission is graded, and why a submission cannot forge its grade:
 5. The parent writes the CSV and the JSON report again after every submission (atomic
    replace), from its own memory; if a submission changed those files while it ran, the
    row says so and the files are rewritten. So nothing graded is lost, and a
-   submission cannot change another's grades.
+   submission cannot change another's grades. The answer key is loaded in the worker
+   before the notebook runs, and the parent checks after every submission that the
+   library's files (the grader and its key) are unchanged; if not, it grades nothing
+   more and says why.
+
+Limits: student code runs as the instructor's user. The grader defends against what a
+notebook can do from Python (monkeypatching, forged outputs, writing the grade files,
+rewriting the library); a determined attack on the operating system level (signalling
+or tracing the grader's processes) needs an OS sandbox: run the grader as a separate
+user or in a container.
 
 Example:
     >>> from robodyn.checking.grade import parse_srepr
@@ -400,6 +409,15 @@ def _run_worker(spec_path):
 
     spec = json.loads(Path(spec_path).read_text())
     channel = os.fdopen(int(spec["result_fd"]), "w")  # a pipe the kernel does not inherit
+    # the answer key is loaded before any student code runs: a notebook that rewrites the
+    # library's files on disk cannot change what its own answers are checked against
+    from .registry import exercises
+
+    registry = vars(exercises(spec["lecture"]))
+    for exercise in registry.values():
+        exercise.expected()
+        if exercise.mistakes:
+            exercise.mistakes()
     result = {"errors": [], "reason": "", "feedback": {}}
 
     def tell(message):
@@ -482,9 +500,6 @@ def _run_worker(spec_path):
         answers = {}
     result["answers_read"] = bool(answers)
     # check with the grader's own registry, in this process (never in the kernel)
-    from .registry import exercises
-
-    registry = vars(exercises(spec["lecture"]))
     for name, variable in spec["key"].items():
         exercise = registry.get(name)
         if exercise is None:
@@ -632,6 +647,16 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
     return entry
 
 
+STOPPED = ("not graded: the grader's library files were changed during the batch (by a "
+           "submission that ran before or at the same time)")
+
+
+def _not_run(path, lecture, reason):
+    return {"submission": str(path), "file": Path(path).name, "lecture": lecture or "",
+            "status": "not graded", "reason": reason, "score": 0.0, "max_score": 0,
+            "exercises": {}, "errors": []}
+
+
 def _rows(entries):
     columns = ["file", "lecture", "status", "score", "max_score", "reason", "path"]
     exercise_columns = []
@@ -665,6 +690,18 @@ def _write(out, report, entries):
         os.replace(tmp, path)
         written[str(path)] = Path(path).read_bytes()
     return written
+
+
+def _library_digest():
+    """A hash of the robodyn package's source files (the grader's code and answer key)."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    package = Path(__file__).resolve().parents[1]
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
 
 
 def _submissions(paths):
@@ -711,6 +748,8 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     python = python or sys.executable
     entries, written = {}, _write(out, report, [])
     running, suspects = set(), {}
+    library = _library_digest()
+    stopped = None
     order = {str(p): k for k, p in enumerate(files)}
 
     def note(entry, text):
@@ -718,10 +757,17 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         futures = {}
-        for path in files:
+        def run(path):
+            nonlocal stopped
+            if not stopped and _library_digest() != library:
+                stopped = STOPPED
+            if stopped:  # the grader's own files changed: grade nothing more
+                return _not_run(path, lecture, stopped)
             running.add(str(path))
-            futures[pool.submit(_grade_one, path, lecture, key, cell_timeout,
-                                notebook_timeout, python)] = str(path)
+            return _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python)
+
+        for path in files:
+            futures[pool.submit(run, path)] = str(path)
         for done, future in enumerate(as_completed(futures), start=1):
             path = futures[future]
             entry = future.result()
@@ -740,6 +786,12 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
                             "(restored)")
                 for other in running:
                     suspects.setdefault(other, text)
+            if _library_digest() != library:
+                stopped = STOPPED
+                for other in list(running):
+                    suspects.setdefault(other, "the grader's library files changed while "
+                                               "this submission ran; the batch was stopped")
+                    running.discard(other)
             running.discard(path)
             if path in suspects:
                 note(entry, suspects.pop(path))
