@@ -752,58 +752,74 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     stopped = None
     order = {str(p): k for k, p in enumerate(files)}
 
+    lock = threading.Lock()
+
+    def ordered():
+        return sorted(entries.values(), key=lambda e: order[e["submission"]])
+
     def note(entry, text):
         entry["reason"] = f"{entry['reason']}; {text}" if entry["reason"] else text
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         futures = {}
+
         def run(path):
-            nonlocal stopped
+            nonlocal stopped, written
             if not stopped and _library_digest() != library:
                 stopped = STOPPED
             if stopped:  # the grader's own files changed: grade nothing more
                 return _not_run(path, lecture, stopped)
             running.add(str(path))
-            return _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python)
+            try:
+                entry = _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python)
+            except Exception as exc:  # a defect of the grader: this row says so, the batch goes on
+                entry = _not_run(path, lecture, f"the grader failed on this notebook "
+                                                f"({type(exc).__name__}: {_first_line(exc)})")
+            finally:
+                with lock:
+                    # checked as soon as the submission ends, so with one job at a time
+                    # the note goes to the one that did it; with several, to all running
+                    others = running - {str(path)}
+                    if _library_digest() != library:
+                        stopped = STOPPED
+                        for other in running:
+                            suspects.setdefault(other, "the grader's library files changed "
+                                                       "while this submission ran; the "
+                                                       "batch was stopped")
+                    changed = []
+                    for target in (out, report):  # did a submission touch the grades?
+                        try:
+                            now = Path(target).read_bytes()
+                        except OSError:
+                            now = None
+                        if now != written[str(target)]:
+                            changed.append(Path(target).name)
+                    if changed:
+                        text = (f"{' and '.join(changed)} changed while this submission "
+                                "ran (restored)" if others else
+                                f"the submission changed {' and '.join(changed)} (restored)")
+                        for other in running:
+                            suspects.setdefault(other, text)
+                        written = _write(out, report, ordered())
+                    running.discard(str(path))
+            return entry
 
         for path in files:
             futures[pool.submit(run, path)] = str(path)
         for done, future in enumerate(as_completed(futures), start=1):
             path = futures[future]
             entry = future.result()
-            changed = []
-            for target in (out, report):  # did a submission touch the grades?
-                try:
-                    now = Path(target).read_bytes()
-                except OSError:
-                    now = None
-                if now != written[str(target)]:
-                    changed.append(Path(target).name)
-            if changed:
-                text = f"the submission changed {' and '.join(changed)} (restored)"
-                if len(running) > 1:  # several ran at once: each of them may have done it
-                    text = (f"{' and '.join(changed)} changed while this submission ran "
-                            "(restored)")
-                for other in running:
-                    suspects.setdefault(other, text)
-            if _library_digest() != library:
-                stopped = STOPPED
-                for other in list(running):
-                    suspects.setdefault(other, "the grader's library files changed while "
-                                               "this submission ran; the batch was stopped")
-                    running.discard(other)
-            running.discard(path)
-            if path in suspects:
-                note(entry, suspects.pop(path))
-            entries[path] = entry
-            written = _write(out, report, sorted(entries.values(),
-                                                 key=lambda e: order[e["submission"]]))
+            with lock:
+                if path in suspects:
+                    note(entry, suspects.pop(path))
+                entries[path] = entry
+                written = _write(out, report, ordered())
             if progress:
                 score = f"{entry['score']:g}/{entry['max_score']}"
                 why = f" ({entry['reason']})" if entry["reason"] else ""
                 print(f"[{done}/{len(files)}] {Path(path).name}: {score}{why}",
                       file=sys.stderr, flush=True)
-    return sorted(entries.values(), key=lambda e: order[e["submission"]])
+    return ordered()
 
 
 def main(argv=None):
