@@ -114,10 +114,6 @@ class Feedback:
                 f'<b style="color:{colour}">{mark}</b> {html.escape(self.message)}</div>')
 
 
-class _TooLarge(Exception):
-    pass
-
-
 class _Unsupported(Exception):
     pass
 
