@@ -2,6 +2,7 @@
 
 import decimal
 import fractions
+import importlib
 import time
 
 import numpy as np
@@ -33,7 +34,9 @@ def fails(answer, expected, **kw):
     fb = compare(answer, expected, **kw)
     assert isinstance(fb, Feedback)
     assert fb.passed is False, f"{answer!r} passed against {expected!r}"
-    assert fb.status in ("incorrect", "invalid", "not attempted") and fb.score == 0.0
+    assert fb.status in ("incorrect", "invalid", "not attempted") and 0.0 <= fb.score < 1.0
+    if not isinstance(expected, sp.MatrixBase) or fb.status != "incorrect":
+        assert fb.score == 0.0
     assert not bool(fb)
     assert_no_leak(fb.message, expected)
     return fb
@@ -130,7 +133,12 @@ def test_wrong_entry_is_located():
     wrong = ARM_M.copy()
     wrong[1, 0] = m * l ** 2 * (1 - sp.cos(q2))
     fb = fails(wrong, ARM_M)
-    assert fb.diagnosis == "entries" and "1 of 4" in fb.message and "(2, 1)" in fb.message
+    assert fb.diagnosis == "term" and "one term of entry (2, 1) has the wrong sign" in fb.message
+    wrong[1, 0] = m * l ** 2 * (1 + sp.sin(q2))
+    fb = fails(wrong, ARM_M)
+    assert fb.diagnosis == "entries" and "(2, 1)" in fb.message
+    assert "1 of 4 entries differ" in fb.message
+    assert fb.score == 0.75 and "Score: 3/4" in fb.message
     wrong_g = sp.Matrix([G_VEC[0], m * g * l * sp.sin(q1 + q2)])
     fb = fails(wrong_g, G_VEC)
     assert "row 2" in fb.message and "row 1" not in fb.message
@@ -257,11 +265,11 @@ def test_text_inside_a_list_is_not_parsed():
 
 
 def test_feedback_is_reproducible_and_fast():
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: other processes on the machine do not count
     a = compare(ARM_M + sp.eye(2) * g, ARM_M)
     b = compare(ARM_M + sp.eye(2) * g, ARM_M)
     assert a == b
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 1.0
 
 
 def test_feedback_display():
@@ -272,3 +280,107 @@ def test_feedback_display():
     wrong = compare(-m * g, m * g, mistakes={"<b>bold</b> & co": -m * g})
     assert "&lt;b&gt;" in wrong._repr_html_()
     assert compare(2 * m, m, what="the mass").message.startswith("Not yet: the mass")
+
+
+# -- the evaluation paths, symbols the exercise knows, scores -----------------------------
+def test_functions_numpy_does_not_know_go_through_evalf():
+    passes(PEND_EOM + sp.erf(m) + sp.erfc(m) - 1, PEND_EOM)
+    passes(sp.Piecewise((m, g > l), (m, True)) * g, m * g)
+    passes(sp.Max(m, g) + sp.Min(m, g), m + g)
+    fails(PEND_EOM + sp.erf(m) - 1, PEND_EOM)
+
+
+def test_slow_functions_are_stopped_by_the_time_budget(monkeypatch):
+    cmp = importlib.import_module("robodyn.checking.compare")
+    monkeypatch.setattr(cmp, "TIME_BUDGET", 0.0)
+    fb = compare(PEND_EOM + sp.erf(m) + sp.erfc(m) - 1, PEND_EOM)
+    assert fb.status == "invalid" and fb.diagnosis == "too slow"
+    assert "too long" in fb.message
+
+
+def test_symbols_the_exercise_knows_are_listed_not_the_answer():
+    tau = sp.Symbol("tau")
+    fb = fails(PEND_EOM + tau, PEND_EOM, symbols=[m, g, l, sp.Symbol("r"), sp.Symbol("I")])
+    assert fb.diagnosis == "unknown symbol"
+    assert fb.message.startswith("Your answer uses tau, which this exercise does not know.")
+    assert "I, g, l, m, r and theta(t)" in fb.message
+    # a known symbol that does not belong is an ordinary wrong answer
+    fb = fails(PEND_EOM + sp.Symbol("r") * m, PEND_EOM, symbols=[sp.Symbol("r")])
+    assert fb.status == "incorrect"
+
+
+def test_a_symbol_that_cancels_is_not_unknown():
+    s = sp.Symbol("s")
+    passes(PEND_EOM * (sp.sin(t) ** 2 + sp.cos(t) ** 2), PEND_EOM)
+    passes(m * g * l * (sp.sin(s) ** 2 + sp.cos(s) ** 2), m * g * l)
+    passes(m * g * l + s - s * (sp.cosh(s) ** 2 - sp.sinh(s) ** 2), m * g * l)
+    fb = fails(m * g * l * (1 + s - s), m * g * l * s)  # s is known here: evaluates to wrong
+    assert fb.status == "incorrect"
+
+
+def test_score_of_a_vector_or_matrix_is_the_fraction_of_right_entries():
+    fb = compare(sp.Matrix([G_VEC[0], 0]), G_VEC)
+    assert fb.score == 0.5 and "Score: 1/2" in fb.message and "row 2: zero" in fb.message
+    fb = compare(ARM_M.applyfunc(lambda e: -e), ARM_M)
+    assert fb.score == 0.0 and fb.diagnosis == "sign"
+    assert compare(ARM_M, ARM_M).score == 1.0
+
+
+def test_entries_of_an_equation_written_with_the_sides_swapped():
+    wrong = -G_VEC.copy()
+    wrong[1] = 2 * wrong[1]
+    fb = compare(wrong, G_VEC, up_to_sign=True)
+    assert not fb.passed and fb.score == 0.5
+    assert "row 2: twice the right value" in fb.message and "row 1" not in fb.message
+
+
+def test_each_kind_of_non_answer_gets_its_own_plain_message():
+    class Raises:
+        def _sympy_(self):
+            raise ZeroDivisionError("boom")
+
+    class Bad(sp.Function):  # a function of the student's that raises when evaluated
+        @classmethod
+        def eval(cls, x):
+            if x.is_Number:
+                raise ZeroDivisionError("boom")
+
+    kinds = {"none": None, "placeholder": NOT_ATTEMPTED, "string": "m*g*l",
+             "function": lambda: PEND_EOM, "dict": {"eom": PEND_EOM}, "nan": float("nan"),
+             "shape": sp.Matrix([PEND_EOM, PEND_EOM]), "unknown": PEND_EOM + sp.Symbol("tau"),
+             "raises": Raises(), "evaluation raises": PEND_EOM + Bad(th),
+             "huge": sp.Add(*[m**j for j in range(1, 8000)], evaluate=False)}
+    messages = {kind: compare(answer, PEND_EOM).message for kind, answer in kinds.items()}
+    assert messages["none"] == messages["placeholder"]  # both: not attempted yet
+    del messages["placeholder"]
+    assert len(set(messages.values())) == len(messages), messages
+    assert "Not attempted yet" in messages["none"] and "string" in messages["string"]
+    assert "function" in messages["function"] and "dict" in messages["dict"]
+    assert "NaN" in messages["nan"] and "a column of 2" in messages["shape"]
+    assert "tau" in messages["unknown"] and "is a Raises" in messages["raises"]
+    assert "could not be checked (ZeroDivisionError)" in messages["evaluation raises"]
+    assert "very large" in messages["huge"]
+    for message in messages.values():
+        assert "Traceback" not in message and "\n" not in message
+
+
+# -- every registered exercise of every lecture (lectures added later are covered too) ------
+def _registered():
+    return rd.checking.all_exercises()
+
+
+@pytest.mark.parametrize("exercise", _registered(), ids=lambda e: f"{e.lecture}.{e.name}")
+def test_every_registered_exercise_behaves(exercise):
+    assert exercise.name.isidentifier() and exercise.title and exercise.hint()
+    for blank in (None, NOT_ATTEMPTED):
+        assert exercise.check(blank).status == "not attempted"
+    right = exercise.check(exercise.expected())
+    assert right.passed and right.status == "correct" and right.score == 1.0, right.message
+    for text in ["x + y", print, {"a": 1}]:
+        fb = exercise.check(text)
+        assert not fb.passed and fb.status in ("invalid", "incorrect")
+    mistakes = exercise.mistakes() if exercise.mistakes else {}
+    for hint, wrong in mistakes.items():
+        fb = exercise.check(wrong)
+        assert not fb.passed and hint in fb.message, (hint, fb.message)
+        assert_no_leak(fb.message, exercise.expected())
