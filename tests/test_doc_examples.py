@@ -7,7 +7,7 @@ import pytest
 
 MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
            "actuators", "control",
-           "plotting", "animation", "widgets", "checking.registry"]
+           "plotting", "animation", "widgets", "checking.registry", "checking.compare"]
 
 
 @pytest.mark.parametrize("name", MODULES)
