@@ -24,7 +24,7 @@ def test_two_link_matches_spong():
     np.testing.assert_allclose(tau, spong_2r(q, qd, qdd, P2), rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("n", [1, 3, 4])
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
 def test_matches_newton_euler(n):
     arm = rd.models.planar_arm(n)
     rng = np.random.default_rng(n)
