@@ -44,7 +44,10 @@ def test_arm_animation_plays_in_static_html():
     assert anim.frames == 11
     html = anim._repr_html_()
     assert html.count("data:image/png;base64") == 11
-    assert "<script" in html and "http" not in html.split("<script")[1][:200]
+    assert "<script" in html
+    # offline: matplotlib's player would load its icons from a CDN; nothing external is left
+    assert "http" not in html and 'class="fa ' not in html
+    assert html.count("<button") == 9 and "&#9654;" in html
 
 
 def test_frames_are_thinned_to_fps():

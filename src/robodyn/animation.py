@@ -15,6 +15,8 @@ Example:
 
 from __future__ import annotations
 
+import re
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
@@ -23,6 +25,13 @@ from ._validate import check_real
 from .plotting import arm_points, chain_points
 
 __all__ = ["Animation", "animate_frames", "animate_trajectory", "chain_points"]
+
+_OFFLINE_STYLESHEET = re.compile(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">')
+# characters found in any font (◀ ▶ are basic geometric shapes)
+_ICONS = {"fa-minus": "&minus;", "fa-plus": "+", "fa-pause": "||",
+          "fa-fast-backward": "|&#9664;&#9664;", "fa-step-backward": "&#9664;|",
+          "fa-play fa-flip-horizontal": "&#9664;", "fa-play": "&#9654;",
+          "fa-step-forward": "|&#9654;", "fa-fast-forward": "&#9654;&#9654;|"}
 
 
 class Animation:
@@ -37,9 +46,17 @@ class Animation:
         self._html = None
 
     def to_html(self):
-        """The HTML of the player (frames as embedded PNGs), made once and kept."""
+        """The HTML of the player (frames as embedded PNGs), made once and kept.
+
+        matplotlib's player loads its button icons from a CDN (Font Awesome); the
+        course pages must work offline, so the icons are replaced by plain characters.
+        """
         if self._html is None:
-            self._html = self.animation.to_jshtml(fps=self.fps, default_mode="loop")
+            html = self.animation.to_jshtml(fps=self.fps, default_mode="loop")
+            html = _OFFLINE_STYLESHEET.sub("", html)
+            for icon, text in _ICONS.items():
+                html = html.replace(f'<i class="fa {icon}"></i>', text)
+            self._html = html
             plt.close(self.figure)  # the player holds the frames; no stray static figure
         return self._html
 
