@@ -31,9 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .lagrange import LagrangianSystem
-from .numeric import NumericModel
-from .simulate import Trajectory
+from .simulate import Trajectory, _numeric_model
 from .trajectory import JointMotion
 
 __all__ = ["computed_torque", "pd_gravity", "error_dynamics", "tracking_error", "gain_matrix"]
@@ -75,18 +73,6 @@ def gain_matrix(gain, name, n, semidefinite=False):
         raise ValueError(f"{name} must be {kind} (positive definite as a matrix) for a stable "
                          f"loop, got {gain!r}")
     return K
-
-
-def _model(model, params):
-    if isinstance(model, NumericModel):
-        if params is not None:
-            raise ValueError("params must be None when model is a NumericModel "
-                             "(its parameters are already bound)")
-        return model
-    if isinstance(model, LagrangianSystem):
-        return model.numeric(params)
-    raise TypeError(f"model must be a NumericModel (the controller's model of the arm) or a "
-                    f"LagrangianSystem with params, got {type(model).__name__}")
 
 
 def _reference(reference, n):
@@ -145,7 +131,7 @@ class _Controller:
     kind = ""
 
     def __init__(self, model, reference, kp, kd, params):
-        self.model = _model(model, params)
+        self.model = _numeric_model(model, params, "model")
         n = self.n = self.model.n
         self.reference = _reference(reference, n)
         self.kp = gain_matrix(kp, "kp", n)

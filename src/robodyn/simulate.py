@@ -371,15 +371,16 @@ def torque_breakdown(system, motion, t=None, params=None, external=None):
                            coordinates=[str(c.func) for c in model.system.coordinates])
 
 
-def _numeric_model(system, params):
+def _numeric_model(system, params, name="system"):
+    """A NumericModel from `system` (a LagrangianSystem with `params`, or a NumericModel)."""
     if isinstance(system, NumericModel):
         if params is not None:
-            raise ValueError("params must be None when system is a NumericModel "
+            raise ValueError(f"params must be None when {name} is a NumericModel "
                              "(its parameters are already bound)")
         return system
     if isinstance(system, LagrangianSystem):
         return system.numeric(params)
-    raise TypeError(f"system must be a LagrangianSystem or a NumericModel, "
+    raise TypeError(f"{name} must be a LagrangianSystem or a NumericModel, "
                     f"got {type(system).__name__}")
 
 
