@@ -172,8 +172,6 @@ def free_swing():
 
 def widget_update():
     try:
-        import io
-
         import matplotlib
         matplotlib.use("Agg")
         import robodyn.widgets  # noqa: F401
@@ -186,9 +184,8 @@ def widget_update():
     slider = explorer.sliders["m2"]
     values = iter(np.linspace(p["m2"] * 0.5, p["m2"] * 1.5, 1000))
 
-    def move():  # the slider moves, the figure is simulated, drawn and rendered to PNG
+    def move():  # the slider moves: simulated, drawn and rendered to the PNG it shows
         slider.value = float(next(values))
-        explorer._figure.savefig(io.BytesIO(), format="png", dpi=80)
     row("widget update of the 2R explorer (sim + PNG)", median_time(move, repeat=7),
         None, "goal <= 100 ms")
 

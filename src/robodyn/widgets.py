@@ -41,7 +41,8 @@ class Explorer:
     """Sliders for parameters and initial state, and the plots they drive.
 
     Attributes: `sliders` (name -> slider), `widget` (the ipywidgets box),
-    `trajectory` (the latest simulation), `update()` (re-simulate and redraw).
+    `trajectory` (the latest simulation), `png` (its picture), `update()`
+    (re-simulate and redraw).
     """
 
     def __init__(self, system, params, q0, qd0, t_end, vary, plots, tau):
@@ -134,25 +135,29 @@ class Explorer:
         for ax, p in zip(self._axes, self.plots, strict=True):
             ax.clear()
             _PLOTS[p](self.trajectory, ax)
+            ax.locator_params(nbins=4)  # tick labels are most of the cost of a redraw
         return self._figure
 
     def update(self):
-        """Re-simulate and redraw into the widget's output area."""
+        """Re-simulate, redraw and show the new picture in the widget's output area."""
         fig = self.figure()
+        # one PNG at a fixed size, rendered here: displaying the figure itself would let
+        # the inline backend draw it twice (once to find a tight bounding box)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=80)
+        self.png = buffer.getvalue()
         from IPython import get_ipython
         if get_ipython() is None:  # plain Python: no notebook to show it in
             return
+        from IPython.display import Image, display
         with self.output:
             self.output.clear_output(wait=True)
-            from IPython.display import display
-            display(fig)
+            display(Image(data=self.png, format="png"))
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
-        buffer = io.BytesIO()
-        # the figure of the latest update: the sliders' state, not simulated again
-        self._figure.savefig(buffer, format="png", dpi=80)
-        bundle["image/png"] = base64.b64encode(buffer.getvalue()).decode("ascii")
+        # the picture of the latest update: the sliders' state, not simulated again
+        bundle["image/png"] = base64.b64encode(self.png).decode("ascii")
         bundle["text/plain"] = f"<Explorer of {self.system.name}: sliders " \
                                f"{', '.join(self.sliders)}>"
         return bundle
