@@ -11,8 +11,6 @@ Example:
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import sympy as sp
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
@@ -101,18 +99,6 @@ def pendulum(rigid_body=False, damping=False):
                             forces=[force], parameters=params, name=name)
 
 
-def _compact(coefficient):
-    """The smaller of the expanded and the factored form of a polynomial coefficient."""
-    return _compact_expanded(sp.expand(coefficient))
-
-
-@lru_cache(maxsize=4096)
-def _compact_expanded(expanded):
-    # the arm's coefficients repeat across entries of M and C: factor each one once
-    factored = sp.factor_terms(sp.collect(expanded, sp.ordered(expanded.free_symbols)))
-    return min((expanded, factored), key=sp.count_ops)
-
-
 FRICTION_KINDS = (None, "viscous", "coulomb", "both")
 
 
@@ -187,12 +173,12 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     g = sp.Symbol("g", positive=True)
     M, h, multiplicity = _arm_mass_matrix(th, m, l, r, inertia)
     C = _arm_coriolis_matrix(th, h, multiplicity)
-    # V = Σ_i m_i g y_ci, so G_a = ∂V/∂θ_a = Σ_j cos φ_j g Σ_{i ≥ j} m_i arm(i, j), j ≥ a
+    # V = Σ_i m_i g y_ci, so G_a = ∂V/∂θ_a = Σ_{j ≥ a} g cos φ_j Σ_{i ≥ j} m_i arm(i, j),
+    # and Σ_{i ≥ j} m_i arm(i, j) = m_j r_j + l_j S_j, the first moment beyond joint j
     phi = [sum(th[:j + 1]) for j in range(n)]
-    G = sp.zeros(n, 1)
-    for a in range(n):
-        G[a] = sum(_compact(g * sum(m[i] * _arm(l, r, i, j) for i in range(j, n)))
-                   * sp.cos(phi[j]) for j in range(a, n))
+    tail = _tail_masses(m)
+    G = sp.Matrix([sum(g * (m[j] * r[j] + l[j] * tail[j]) * sp.cos(phi[j]) for j in range(a, n))
+                   for a in range(n)])
     V = sum(m[i] * g * (sum(l[j] * sp.sin(phi[j]) for j in range(i)) + r[i] * sp.sin(phi[i]))
             for i in range(n))
     qd = sp.Matrix([q.diff(t) for q in th])
@@ -320,6 +306,11 @@ def _angle(th, key):
     return sum(th[lo + 1:hi + 1])
 
 
+def _tail_masses(m):
+    """S_k = m_{k+1} + ... + m_n: the mass carried beyond link k (0 for the last link)."""
+    return [sp.Add(*m[k + 1:]) for k in range(len(m))]
+
+
 def _arm_mass_matrix(th, m, l, r, inertia):
     """M of the planar arm, and the structure of its cosine terms.
 
@@ -333,7 +324,7 @@ def _arm_mass_matrix(th, m, l, r, inertia):
     Small entries are written per link mass instead, m_i (...), when that is shorter.
     """
     n = len(th)
-    tail = [sp.Add(*m[k + 1:]) for k in range(n)]  # S_k
+    tail = _tail_masses(m)
     h = {(j, k): l[j] * (m[k] * r[k] + l[k] * tail[k]) for k in range(n) for j in range(k)}
     M, multiplicity = sp.zeros(n, n), {}
     for a in range(n):
