@@ -22,9 +22,9 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 
 from ._validate import check_real
-from .plotting import arm_points, chain_points
+from .plotting import arm_points
 
-__all__ = ["Animation", "animate_frames", "animate_trajectory", "chain_points"]
+__all__ = ["Animation", "animate_frames", "animate_trajectory"]
 
 _OFFLINE_STYLESHEET = re.compile(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">')
 # characters found in any font (◀ ▶ are basic geometric shapes)

@@ -40,6 +40,17 @@ def _axes(ax):
     return ax
 
 
+def _joint_axes(axes, n, height):
+    """One panel per joint, side by side: the given Axes (n of them) or a new figure's."""
+    if axes is None:
+        _, axes = plt.subplots(1, n, figsize=(4.6 * n, height), layout="constrained",
+                               squeeze=False, sharex=True)
+        return list(axes[0])
+    if len(axes) != n:
+        raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
+    return axes
+
+
 def _check_trajectory(traj):
     if not all(hasattr(traj, a) for a in ("t", "q", "qd", "energy", "coordinates")):
         raise TypeError(f"traj must be a Trajectory from rd.simulate, got {type(traj).__name__}")
@@ -151,13 +162,7 @@ def plot_torque_breakdown(breakdown, axes=None):
     if not all(hasattr(breakdown, a) for a in ("t", "total", "inertial", "coordinates")):
         raise TypeError(f"breakdown must come from rd.torque_breakdown, "
                         f"got {type(breakdown).__name__}")
-    n = len(breakdown.coordinates)
-    if axes is None:
-        _, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.4), layout="constrained",
-                               squeeze=False, sharex=True)
-        axes = list(axes[0])
-    elif len(axes) != n:
-        raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
+    axes = _joint_axes(axes, len(breakdown.coordinates), height=3.4)
     t = breakdown.t
     for j, ax in enumerate(axes):
         for part, (color, label) in _PART_STYLE.items():
@@ -283,12 +288,7 @@ def plot_tracking_error(runs, reference, expected=None, axes=None):
     first = next(iter(runs.values()))
     _check_trajectory(first)
     n = first.q.shape[1]
-    if axes is None:
-        _, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.2), layout="constrained",
-                               squeeze=False, sharex=True)
-        axes = list(axes[0])
-    elif len(axes) != n:
-        raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
+    axes = _joint_axes(axes, n, height=3.2)
     for k, (label, traj) in enumerate(runs.items()):
         _check_trajectory(traj)
         e, _ = tracking_error(traj, reference)

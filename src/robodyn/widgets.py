@@ -71,6 +71,7 @@ class Explorer:
         self.widget = W.VBox([W.HBox(list(self.sliders.values()),
                                      layout=W.Layout(flex_flow="row wrap")), self.output])
         self.trajectory = None
+        self._figure = None  # made on the first update, then redrawn in place
         self.update()
 
     def _make_sliders(self, vary):
@@ -124,7 +125,7 @@ class Explorer:
     def figure(self):
         """The figure of the current simulation, redrawn in place (closed from pyplot)."""
         self.trajectory = self.simulate()
-        if getattr(self, "_figure", None) is None:
+        if self._figure is None:
             k = len(self.plots)
             fig, axes = plt.subplots(1, k, figsize=(4.2 * k, 3.0), squeeze=False)
             # a fixed layout: re-running a layout engine on every slider move is slow
