@@ -55,3 +55,14 @@ def test_bad_input():
         cubic([0, 0], [1, 1, 1], 1.0)
     with pytest.raises(TypeError, match="q0"):
         quintic("a", 1, 1.0)
+
+
+@pytest.mark.parametrize("make", [cubic, quintic])
+def test_one_time_equals_the_batch_inside_and_outside(make):
+    motion = make([0.2, -1.0, 0.5], [1.1, 0.4, -0.3], 1.7)
+    times = np.array([-0.5, 0.0, 0.3, 0.85, 1.7, 2.4])
+    batch = motion(times)
+    for i, time in enumerate(times):
+        for single, many in zip(motion(float(time)), batch):
+            assert single.shape == (3,)
+            np.testing.assert_allclose(single, many[i], rtol=1e-13, atol=1e-13)

@@ -32,7 +32,6 @@ from __future__ import annotations
 import numpy as np
 
 from .simulate import Trajectory, _numeric_model
-from .trajectory import JointMotion
 
 __all__ = ["computed_torque", "pd_gravity", "error_dynamics", "tracking_error", "gain_matrix"]
 
@@ -88,41 +87,7 @@ def _reference(reference, n):
         shapes = [v.shape for v in values]
         raise ValueError(f"reference(t) must return (q, qd, qdd) of {n} numbers each, the "
                          f"model's coordinates; at t = 0 it returned shapes {shapes}")
-    if isinstance(reference, JointMotion):
-        return _FastMotion(reference)
     return reference
-
-
-class _FastMotion:
-    """A JointMotion evaluated at one time in plain Python floats (the controller runs in the
-    integrator's inner loop, where numpy's per-call overhead on 2-element arrays dominates)."""
-
-    def __init__(self, motion):
-        self.motion = motion
-        self.duration = motion.duration
-        a = motion.coefficients  # (degree + 1, n), lowest power first
-        self.q = [a[:, j].tolist()[::-1] for j in range(motion.n)]   # highest power first
-        self.qd = [[k * a[k, j] for k in range(1, a.shape[0])][::-1] for j in range(motion.n)]
-        self.qdd = [[k * (k - 1) * a[k, j] for k in range(2, a.shape[0])][::-1]
-                    for j in range(motion.n)]
-
-    @staticmethod
-    def _horner(coefficients, s):
-        value = 0.0
-        for c in coefficients:
-            value = value * s + c
-        return value
-
-    def __call__(self, time):
-        if np.ndim(time) != 0:
-            return self.motion(time)
-        moving = 0.0 <= time <= self.duration
-        s = min(max(float(time), 0.0), self.duration)
-        h = self._horner
-        q = np.array([h(c, s) for c in self.q])
-        if not moving:  # held at rest outside [0, T], as JointMotion does
-            return q, np.zeros_like(q), np.zeros_like(q)
-        return q, np.array([h(c, s) for c in self.qd]), np.array([h(c, s) for c in self.qdd])
 
 
 class _Controller:

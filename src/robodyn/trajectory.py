@@ -34,6 +34,14 @@ class JointMotion:
         self.duration = duration
         self.kind = kind
         self.n = coefficients.shape[1]
+        # per joint, highest power first, for Horner's rule on one time in plain floats:
+        # a controller calls the motion at every integrator step, where numpy's per-call
+        # overhead on a few numbers would dominate
+        a, degree = coefficients, coefficients.shape[0]
+        self._horner = [
+            [[a[k, j] * factor(k) for k in range(order, degree)][::-1] for j in range(self.n)]
+            for order, factor in ((0, lambda k: 1.0), (1, lambda k: k),
+                                  (2, lambda k: k * (k - 1)))]
 
     def __repr__(self):
         return f"<{self.kind} joint motion of {self.n} joints over {self.duration:g} s>"
@@ -42,7 +50,8 @@ class JointMotion:
         t = np.asarray(time, dtype=float)
         if not np.all(np.isfinite(t)):
             raise ValueError("time must be finite")
-        scalar = t.ndim == 0
+        if t.ndim == 0:
+            return self._at(float(t))
         s = np.clip(np.atleast_1d(t), 0.0, self.duration)[:, None]
         moving = ((np.atleast_1d(t) >= 0) & (np.atleast_1d(t) <= self.duration))[:, None]
         a = self.coefficients
@@ -51,9 +60,25 @@ class JointMotion:
         qd = sum(k * a[k] * s ** (k - 1) for k in powers[1:])
         qdd = sum(k * (k - 1) * a[k] * s ** (k - 2) for k in powers[2:])
         qd, qdd = np.where(moving, qd, 0.0), np.where(moving, qdd, 0.0)  # at rest outside
-        if scalar:
-            return q[0], qd[0], qdd[0]
         return q, qd, qdd
+
+    def _at(self, time):
+        """(q, q̇, q̈) at one time, each of shape (n,)."""
+        moving = 0.0 <= time <= self.duration
+        s = min(max(time, 0.0), self.duration)
+        out = []
+        for order, rows in enumerate(self._horner):
+            if order and not moving:  # held at rest outside [0, T]
+                out.append(np.zeros(self.n))
+                continue
+            values = []
+            for coefficients in rows:
+                value = 0.0
+                for c in coefficients:
+                    value = value * s + c
+                values.append(value)
+            out.append(np.array(values))
+        return tuple(out)
 
 
 def _vectors(duration, **values):
