@@ -81,3 +81,74 @@ def test_generated_source_has_no_parameter_values_baked_in():
     source = arm.numeric(random_params(arm, np.random.default_rng(0)))._code.rhs_source
     assert "9.81" not in source and "def rhs(time, y, tau=None):" in source
     assert sp.Symbol("p8").name in source  # g, read as a global
+
+
+def plain_forces(system, params, q, qd):
+    subs = {**dict(zip(system.velocities, qd)), **dict(zip(system.coordinates, q))}
+    values = {system.parameters[k]: v for k, v in params.items()}
+    return np.array(system.forces.xreplace(subs).xreplace(values).evalf(30), dtype=float)[:, 0]
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 6])
+def test_inverse_dynamics_equals_plain_evaluation(n):
+    # whichever form the numeric layer picked (the closed forms or the recursion)
+    arm = rd.models.planar_arm(n, friction="both", tip_force=True)
+    rng = np.random.default_rng(20 + n)
+    params = random_params(arm, rng) | {"Fx": 0.7, "Fy": -1.3}
+    num = arm.numeric(params)
+    q, qd, qdd = rng.uniform(-2, 2, (3, 6, n))
+    q[0] = np.pi / 2  # the sines and cosines at their zeros and extremes
+    q[1] = np.pi
+    q[2] = 40.0
+    tau = num.inverse_dynamics(q, qd, qdd)
+    for i in range(len(q)):
+        M, h = plain(arm, params, q[i], qd[i])
+        expected = M @ qdd[i] + h - plain_forces(arm, params, q[i], qd[i])
+        scale = np.max(np.abs(M @ qdd[i])) + np.max(np.abs(h)) + 1.0
+        np.testing.assert_allclose(tau[i], expected, rtol=1e-12, atol=1e-13 * scale)
+        np.testing.assert_allclose(num.inverse_dynamics(q[i], qd[i], qdd[i]), tau[i],
+                                   rtol=1e-14, atol=1e-14 * scale)
+
+
+def test_sines_and_cosines_from_tangents_within_an_ulp():
+    from robodyn.numeric import _Batch
+    x, y = sp.symbols("x y", real=True)
+    batch = _Batch([x, y], [sp.sin(x), sp.cos(x), sp.sin(x + y), sp.cos(x - 2 * y)], [])
+    source = batch.function.__doc__ or ""
+    rng = np.random.default_rng(3)
+    special = np.array([0.0, 1e-300, 1e-9, np.pi / 2, -np.pi / 2, np.pi, -np.pi, 2 * np.pi,
+                        3 * np.pi / 2, 1e3, -7.5e4])
+    xs = np.concatenate([special, rng.uniform(-50, 50, 100_000)])
+    ys = np.concatenate([special[::-1], rng.uniform(-50, 50, 100_000)])
+    got = batch.function(xs, ys)
+    for value, exact in zip(got, [np.sin(xs), np.cos(xs), np.sin(xs + ys), np.cos(xs - 2 * ys)]):
+        assert np.max(np.abs(value - exact)) <= 2 * np.finfo(float).eps
+    assert np.all(got[0][:3] == [0.0, 1e-300, np.sin(1e-9)])  # tiny angles stay exact
+    import inspect
+    code = inspect.getsource(batch.function)
+    assert "tan(" in code and "sin(" not in code and "cos(" not in code, source
+
+
+def test_the_cheaper_of_the_equivalent_forms_is_used():
+    for n in (2, 6):
+        arm = rd.models.planar_arm(n)
+        code = arm.numeric(random_params(arm, np.random.default_rng(0)))._code
+        for name in ("tau", "h"):
+            chosen = code.batch[name]
+            closed, recursive = chosen.costs  # M q̈ + C q̇ + G - Q, then the recursion
+            assert chosen.cost == min(closed, recursive)
+            if n == 6:  # O(n) against O(n³) operations
+                assert recursive < closed
+    spring = rd.models.spring_mass().numeric({"m": 1.0, "k": 2.0})._code
+    assert spring.batch["tau"].costs == [spring.batch["tau"].cost]  # nothing else to choose
+
+
+def test_rigid_body_torques_are_checked():
+    th = rd.dynamicsymbols("th")
+    m, k, c = sp.symbols("m k c", positive=True)
+    T, V = m * th.diff(rd.t) ** 2 / 2, k * th ** 2 / 2
+    with pytest.raises(ValueError, match="rigid_body_torques must have one entry per coordinate"):
+        rd.LagrangianSystem([th], T, V, rigid_body_torques=[1, 2])
+    odd = rd.LagrangianSystem([th], T, V, rigid_body_torques=[m * th.diff(rd.t, 2) + c * th])
+    with pytest.raises(ValueError, match="rigid_body_torques contains"):
+        odd.numeric({"m": 1.0, "k": 1.0})

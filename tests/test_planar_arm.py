@@ -24,14 +24,52 @@ def test_two_link_matches_spong():
     np.testing.assert_allclose(tau, spong_2r(q, qd, qdd, P2), rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4])
-def test_matches_newton_euler(n):
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 6])
+def test_closed_forms_match_newton_euler(n):
+    # M q̈ + C q̇ + G from the Lagrangian closed forms, each evaluated on its own (the
+    # inverse dynamics itself may be evaluated through the recursion, see below)
     arm = rd.models.planar_arm(n)
     rng = np.random.default_rng(n)
     p = random_params(arm, rng)
+    num = arm.numeric(p)
     q, qd, qdd = rng.uniform(-2, 2, size=(3, 20, n))
-    np.testing.assert_allclose(arm.numeric(p).inverse_dynamics(q, qd, qdd),
-                               ne.inverse_dynamics(q, qd, qdd, p), rtol=1e-10, atol=1e-10)
+    lagrange = (np.einsum("sij,sj->si", num.mass_matrix(q), qdd)
+                + np.einsum("sij,sj->si", num.coriolis_matrix(q, qd), qd) + num.gravity_vector(q))
+    np.testing.assert_allclose(lagrange, ne.inverse_dynamics(q, qd, qdd, p),
+                               rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5])
+def test_recursive_form_equals_the_closed_forms(n):
+    # the nested Newton–Euler form that planar_arm hands the numeric layer is the same
+    # M q̈ + C q̇ + G, symbol for symbol (checked at random numbers, exactly as sympy sees it)
+    arm = rd.models.planar_arm(n)
+    given = arm.rigid_body_torques
+    closed = arm.mass_matrix * sp.Matrix(arm.accelerations) \
+        + arm.coriolis_matrix * sp.Matrix(arm.velocities) + arm.gravity_vector
+    rng = np.random.default_rng(10 + n)
+    for _ in range(3):
+        point = {s: sp.Float(rng.uniform(0.3, 1.5), 30) for s in arm.parameters.values()}
+        for group in (arm.accelerations, arm.velocities, arm.coordinates):
+            point.update({x: sp.Float(rng.uniform(-2, 2), 30) for x in group})
+        diff = (given - closed).xreplace(point).evalf(30)
+        assert max(abs(float(x)) for x in diff) < 1e-20
+
+
+def test_options_keep_the_recursive_form_and_add_their_forces():
+    arm = rd.models.planar_arm(3, friction="both", tip_force=True)
+    assert arm.rigid_body_torques == rd.models.planar_arm(3).rigid_body_torques
+    rng = np.random.default_rng(4)
+    p = random_params(arm, rng)
+    num = arm.numeric(p)
+    q, qd, qdd = rng.uniform(-2, 2, size=(3, 50, 3))
+    expected = (np.einsum("sij,sj->si", num.mass_matrix(q), qdd)
+                + np.einsum("sij,sj->si", num.coriolis_matrix(q, qd), qd)
+                + num.gravity_vector(q) - num.generalized_forces(q, qd))
+    np.testing.assert_allclose(num.inverse_dynamics(q, qd, qdd), expected, rtol=1e-12,
+                               atol=1e-12)
+    np.testing.assert_allclose(num.bias(q, qd), expected - np.einsum(
+        "sij,sj->si", num.mass_matrix(q), qdd), rtol=1e-12, atol=1e-12)
 
 
 def test_closed_forms_agree_with_the_energies():

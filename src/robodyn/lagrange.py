@@ -98,6 +98,11 @@ class LagrangianSystem:
             differentiating T and V, and with M given the equations of motion are
             assembled as M q̈ + C q̇ + G - Q. They must agree with T and V (C with
             the Christoffel symbols of M): the tests of every model check this.
+        rigid_body_torques: optional closed form of M q̈ + C q̇ + G, one entry per
+            coordinate, in a shape that is cheap to evaluate (e.g. a Newton–Euler
+            recursion, not expanded: models.planar_arm gives one). The numeric
+            layer evaluates whichever of it and M q̈ + C q̇ + G costs fewer
+            operations; it must equal them (tested for every model that gives it).
 
     Example:
         >>> import sympy as sp, robodyn as rd
@@ -109,7 +114,7 @@ class LagrangianSystem:
 
     def __init__(self, coordinates, kinetic, potential, forces=None, constraints=None,
                  parameters=None, name=None, mass_matrix=None, gravity_vector=None,
-                 coriolis_matrix=None):
+                 coriolis_matrix=None, rigid_body_torques=None):
         self.name = str(name) if name is not None else "the system"
         self.coordinates = self._check_coordinates(coordinates)
         n = len(self.coordinates)
@@ -155,6 +160,13 @@ class LagrangianSystem:
                 if given.shape != shape:
                     raise ValueError(f"{arg} must have shape {shape}, got {given.shape}")
                 self._cache[key] = given
+        self.rigid_body_torques = None
+        if rigid_body_torques is not None:
+            given = sp.Matrix(rigid_body_torques)
+            if given.shape != (n, 1):
+                raise ValueError(f"rigid_body_torques must have one entry per coordinate "
+                                 f"({n}), got shape {given.shape}")
+            self.rigid_body_torques = given
 
     # -- input checks -------------------------------------------------------
     @staticmethod

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from . import newton_euler
 from .lagrange import LagrangianSystem, dynamicsymbols, t
 
 __all__ = ["spring_mass", "pendulum", "planar_arm", "arm_tip", "arm_jacobian", "tip_payload",
@@ -185,9 +186,14 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     T = (qd.T * M * qd)[0] / 2
     params = [s for i in range(n) for s in (m[i], l[i], r[i], inertia[i])] + [g]
     name = "the planar 1-link arm" if n == 1 else f"the planar {n}-link arm"
+    # the same torques by Newton–Euler, nested: the numeric layer evaluates this form when
+    # it is the cheaper one (for n >= 3 it is: O(n) operations against O(n³))
+    recursive = newton_euler.inverse_dynamics_symbolic(th, {s.name: s for s in params},
+                                                       expand=False)
+    closed = dict(mass_matrix=M, coriolis_matrix=C, gravity_vector=G,
+                  rigid_body_torques=recursive)
     if friction is None and not tip_force:
-        return LagrangianSystem(th, T, V, parameters=params, name=name,
-                                mass_matrix=M, coriolis_matrix=C, gravity_vector=G)
+        return LagrangianSystem(th, T, V, parameters=params, name=name, **closed)
     Q = sp.zeros(n, 1)
     if friction in ("viscous", "both"):
         d = sp.symbols(f"d1:{n + 1}", nonnegative=True)
@@ -206,8 +212,7 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     extras = {None: [], "viscous": ["viscous friction"], "coulomb": ["Coulomb friction"],
               "both": ["viscous and Coulomb friction"]}[friction]
     name += " with " + " and ".join(extras + ["a tip force"] * tip_force)
-    return LagrangianSystem(th, T, V, forces=list(Q), parameters=params, name=name,
-                            mass_matrix=M, coriolis_matrix=C, gravity_vector=G)
+    return LagrangianSystem(th, T, V, forces=list(Q), parameters=params, name=name, **closed)
 
 
 def _arm_symbols(n):

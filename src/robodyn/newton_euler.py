@@ -136,13 +136,18 @@ def inverse_dynamics(q, qd, qdd, params, tip_force=None):
     return np.stack(np.broadcast_arrays(*tau), axis=-1)
 
 
-def inverse_dynamics_symbolic(coordinates, parameters):
+def inverse_dynamics_symbolic(coordinates, parameters, expand=True):
     """The same recursion on sympy objects: τ as a Matrix in q, q̇, q̈ and the parameters.
 
     Args:
         coordinates: the joint angles, sympy functions of t (e.g. a planar
             arm's ``sys.coordinates``).
         parameters: dict name -> Symbol with m_i, l_i, r_i, I_i and g.
+        expand: expand each τ_i into a sum of terms (True, for reading and
+            comparing); False keeps the nested form of the recursion, whose
+            shared parts make it cheap to evaluate (about 40 operations a link
+            once common subexpressions are taken out, against the O(n³) terms
+            of M q̈ + C q̇ + G).
 
     Example:
         >>> import robodyn as rd, sympy as sp
@@ -161,4 +166,4 @@ def inverse_dynamics_symbolic(coordinates, parameters):
     qdd = [c.diff(t, 2) for c in q]
     pick = [[p[f"{s}{i}"] for i in range(1, n + 1)] for s in ("m", "l", "r", "I")]
     tau = _recursion(q, qd, qdd, *pick, p["g"], sp.cos, sp.sin)
-    return sp.Matrix([sp.expand(x) for x in tau])
+    return sp.Matrix([sp.expand(x) if expand else x for x in tau])
