@@ -142,32 +142,41 @@ def free_swing():
     num = rd.models.planar_arm(2).numeric(p)
     q0, qd0 = [0.3, -0.8], [0.0, 0.0]
     traj = rd.simulate(num, q0, qd0, (0, 10))
-    drift = float(np.ptp(traj.energy) / abs(traj.energy[0]))
+
+    def drift(q, qd):  # (max - min) / |E0| of robodyn's energy function along a motion
+        energy = num.energy(q, qd)
+        return float(np.ptp(energy) / abs(energy[0]))
     # E0 depends on where V = 0 (here: at joint 1); the potential energy's range over the
     # swing is a scale that does not
     potential = num.energy(traj.q, np.zeros_like(traj.qd))
     drift_range = float(np.ptp(traj.energy) / np.ptp(potential))
     ours = median_time(lambda: rd.simulate(num, q0, qd0, (0, 10)), repeat=5)
-    peer = None
+    peer = peer_drift = None
     if pin is not None:
         model, data = pinocchio_arm(2, p)
         zero = np.zeros(2)
 
         def rhs(time, y):
             return np.concatenate([y[2:], pin.aba(model, data, y[:2], y[2:], zero)])
-        t_eval = traj.t
 
         def pinocchio_swing():
-            return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=t_eval,
+            return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=traj.t,
                              rtol=1e-10, atol=1e-12)
         peer = median_time(pinocchio_swing, repeat=5)
+        theirs = pinocchio_swing()
+        peer_drift = drift(theirs.y[:2].T, theirs.y[2:].T)
+        ours_ivp = solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method="DOP853",
+                             t_eval=traj.t, rtol=1e-10, atol=1e-12)
         print(f"  {'  (right-hand-side calls: robodyn / Pinocchio)':<46} "
-              f"{solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method='DOP853', rtol=1e-10, atol=1e-12).nfev:>10} "  # noqa: E501
-              f"{pinocchio_swing().nfev:>10}")
+              f"{ours_ivp.nfev:>10} {theirs.nfev:>10}")
     row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
-    print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift:>10.2e}"
-          f"{'':>19}goal <= 1e-9")
+    print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift(traj.q, traj.qd):>10.2e}"
+          f" {'-' if peer_drift is None else f'{peer_drift:.2e}':>10}"
+          f"{'':>8}goal <= 1e-9")
     print(f"  {'  the same over the range of V in the swing':<46} {drift_range:>10.2e}")
+    tight = rd.simulate(num, q0, qd0, (0, 10), rtol=1e-11)
+    print(f"  {'  relative energy drift with rtol 1e-11':<46} {drift(tight.q, tight.qd):>10.2e}"
+          f"  ({fmt(median_time(lambda: rd.simulate(num, q0, qd0, (0, 10), rtol=1e-11), 3))})")
 
 
 def widget_update():

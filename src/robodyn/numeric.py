@@ -7,6 +7,9 @@ numbers: a new set of parameter values (a slider moved) costs no code
 generation. Every method takes one state, shape ``(n,)``, or a batch with a
 leading sample axis, shape ``(samples, n)``, and answers in kind; batches are
 worked through in blocks, so that the temporaries stay small and in cache.
+Where a system gives an equivalent form of M q̈ + C q̇ + G (planar_arm gives
+its Newton–Euler recursion) the cheaper form is evaluated, and in numpy code
+each sine and cosine comes from one tangent of the half angle.
 The ODE right-hand side is a generated plain-Python function (the `math`
 module, q̈ solved in closed form or by an unrolled Cholesky factorization),
 the fastest way to evaluate a single state from Python.
