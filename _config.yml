@@ -52,5 +52,7 @@ sphinx:
     html_context: {default_mode: light}
     suppress_warnings: ["mystnb.unknown_mime_type"]
     bibtex_reference_style: author_year
-    math_numfig: true
+    # equations are numbered page by page, (1), (2), ... in each lecture: every label
+    # is a lecture's own (l01-..., lec04-...), so no reference crosses a page
+    math_numfig: false
     numfig: true
