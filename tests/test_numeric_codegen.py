@@ -152,3 +152,25 @@ def test_rigid_body_torques_are_checked():
     odd = rd.LagrangianSystem([th], T, V, rigid_body_torques=[m * th.diff(rd.t, 2) + c * th])
     with pytest.raises(ValueError, match="rigid_body_torques contains"):
         odd.numeric({"m": 1.0, "k": 1.0})
+
+
+@pytest.mark.parametrize("system, extra", [
+    (rd.models.planar_arm(3, friction="both", tip_force=True), {"Fx": 0.4, "Fy": -0.9}),
+    (rd.models.pendulum(damping=True), {}),
+    (rd.models.spring_mass(forcing=True), {}),
+])
+def test_single_state_code_equals_the_batch_code(system, extra):
+    # the math-module functions a controller calls equal the numpy ones, entry by entry
+    rng = np.random.default_rng(8)
+    params = {k: float(rng.uniform(0.3, 1.5)) for k in system.parameters} | extra
+    num = system.numeric(params)
+    n = system.n
+    q, qd, qdd = rng.uniform(-2, 2, (3, n))
+    time = 0.7
+    state = {"M": [*q], "G": [*q], "C": [*q, *qd, time], "Q": [*q, *qd, time],
+             "h": [*q, *qd, time], "E": [*q, *qd, time], "tau": [*q, *qd, *qdd, time]}
+    for name, args in state.items():
+        values = num._eval(name, *(np.array([a]) for a in args))  # a batch of one
+        batch = np.array([np.broadcast_to(v, (1,))[0] for v in values])
+        single = np.array(num._eval_scalar(name, *map(float, args)), dtype=float)
+        np.testing.assert_allclose(single, batch, rtol=1e-13, atol=1e-13, err_msg=name)

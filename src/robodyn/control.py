@@ -101,9 +101,10 @@ class _Controller:
         self.reference = _reference(reference, n)
         self.kp = gain_matrix(kp, "kp", n)
         self.kd = gain_matrix(kd, "kd", n, semidefinite=True)
-        # the model's generated functions, called directly: a controller runs at every
-        # step of the integrator, where NumericModel's input checks would cost most
-        self._eval = self.model._eval
+        # the model's generated functions for one state of floats, called directly: a
+        # controller runs at every step of the integrator, where NumericModel's input
+        # checks (and numpy's per-call overhead on single numbers) would cost most
+        self._eval = self.model._eval_scalar
 
     def __repr__(self):
         return (f"<{self.kind} controller of {self.n} joints, using the model "
@@ -114,13 +115,19 @@ class _Controller:
         return q_d - q, qd_d - qd, qdd_d
 
 
+def _floats(x):
+    """A state as a list of plain floats (what the single-state code is fastest on)."""
+    return x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
+
+
 class _ComputedTorque(_Controller):
     kind = "computed-torque"
 
     def __call__(self, time, q, qd):
         e, ed, qdd_d = self._errors(time, q, qd)
         v = qdd_d + self.kd @ ed + self.kp @ e
-        return np.array(self._eval("tau", *q, *qd, *v, time), dtype=float)
+        return np.array(self._eval("tau", *_floats(q), *_floats(qd), *_floats(v), time),
+                        dtype=float)
 
 
 class _PDGravity(_Controller):
@@ -128,7 +135,7 @@ class _PDGravity(_Controller):
 
     def __call__(self, time, q, qd):
         e, ed, _ = self._errors(time, q, qd)
-        return self.kp @ e + self.kd @ ed + np.array(self._eval("G", *q), dtype=float)
+        return self.kp @ e + self.kd @ ed + np.array(self._eval("G", *_floats(q)), dtype=float)
 
 
 def computed_torque(model, reference, kp, kd, params=None):

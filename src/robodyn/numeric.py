@@ -153,6 +153,15 @@ class _Batch:
         self.function = sp.lambdify([*args, *names], hoisted, modules="numpy",
                                     cse=lambda _: (program, reduced))
         self.constants = sp.lambdify(list(params), list(constants.values()), modules="math")
+        self._scalar_recipe = ([*args, *names], hoisted)
+
+    @property
+    def scalar(self):
+        """The same function for one state of plain floats (the `math` module), made
+        on first use: a controller calls it at every step of the integrator."""
+        if getattr(self, "_scalar", None) is None:
+            self._scalar = sp.lambdify(*self._scalar_recipe, modules="math", cse=True)
+        return self._scalar
 
 
 def _cheapest(args, variants, params):
@@ -324,6 +333,10 @@ class NumericModel:
     def _eval(self, name, *state):
         """One generated batch function at the given state arrays, this model's constants."""
         return self._code.batch[name].function(*state, *self._k[name])
+
+    def _eval_scalar(self, name, *state):
+        """The same for one state given as plain floats: a list of floats back."""
+        return self._code.batch[name].scalar(*state, *self._k[name])
 
     def _states(self, **arrays):
         """Check and broadcast states to a common (samples, n); say if it was a batch."""

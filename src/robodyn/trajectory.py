@@ -15,6 +15,8 @@ Example:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._validate import check_real
@@ -47,6 +49,8 @@ class JointMotion:
         return f"<{self.kind} joint motion of {self.n} joints over {self.duration:g} s>"
 
     def __call__(self, time):
+        if isinstance(time, float) and math.isfinite(time):  # one time, as an integrator asks
+            return self._at(time)
         t = np.asarray(time, dtype=float)
         if not np.all(np.isfinite(t)):
             raise ValueError("time must be finite")
