@@ -3,6 +3,8 @@
 The expected answers are checked against computations that do not use them: the
 library's gravity vector and inverse/forward dynamics, and a kinetic energy built by
 hand. Every listed mistake must fail with its own hint; near misses must fail too.
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import time
@@ -15,7 +17,6 @@ import sympy as sp
 from scipy.optimize import brentq
 
 import robodyn as rd
-from robodyn.checking import NOT_ATTEMPTED
 from robodyn.checking.lecture01 import TASKS, _acceleration_mistakes, _holding_mistakes
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "lectures" / "01_why_dynamics.ipynb"
@@ -33,11 +34,6 @@ def _value(expr, params, **coords):
     values = {sp.Symbol(k, positive=True): v for k, v in params.items()}
     values.update({sp.Symbol(k, real=True): v for k, v in coords.items()})
     return float(expr.xreplace(values))
-
-
-def test_the_registry_holds_the_three_exercises():
-    assert set(vars(ex)) == {"holding_torque", "torque_for_acceleration", "forward_or_inverse"}
-    assert rd.checking.exercises(1).holding_torque is ex.holding_torque
 
 
 # -- the expected answers, against independent computations ----------------------------
@@ -135,25 +131,6 @@ def test_holding_wrong_answers_fail(answer, words):
     assert words in fb.message
 
 
-@pytest.mark.parametrize("exercise", ["holding_torque", "torque_for_acceleration",
-                                      "forward_or_inverse"])
-@pytest.mark.parametrize("answer", [None, NOT_ATTEMPTED, ...])
-def test_not_attempted(exercise, answer):
-    fb = getattr(ex, exercise).check(answer)
-    assert fb.status == "not attempted"
-    assert not fb.passed
-
-
-@pytest.mark.parametrize("exercise", ["holding_torque", "torque_for_acceleration",
-                                      "forward_or_inverse"])
-@pytest.mark.parametrize("answer", [object(), {"a": 1}, lambda x: x, 1j, True, np.ones(3),
-                                    [[1, 2], [3]], sp.Symbol("x") > 1, 0])
-def test_odd_answers_are_refused_without_raising(exercise, answer):
-    fb = getattr(ex, exercise).check(answer)
-    assert not fb.passed
-    assert isinstance(fb.message, str) and fb.message
-
-
 # -- Exercise 1.2: torque for an angular acceleration at θ = 0 --------------------------
 
 @pytest.mark.parametrize("answer", [
@@ -195,13 +172,6 @@ def test_acceleration_wrong_answers_fail(answer, words):
     fb = ex.torque_for_acceleration.check(answer)
     assert not fb.passed
     assert words in fb.message, fb.message
-
-
-def test_hints_do_not_give_the_answer_away():
-    for hint in _holding_mistakes():
-        assert "r sin θ" not in hint and "sin(θ)" not in hint
-    for hint in _acceleration_mistakes():
-        assert "I + m r²" not in hint and "I + m*r**2" not in hint
 
 
 # -- Exercise 1.3: forward or inverse --------------------------------------------------------

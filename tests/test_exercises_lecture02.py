@@ -2,6 +2,8 @@
 
 The expected answers are also checked against physics computed independently:
 sympy's own LagrangesMethod, and simulations of the library's models.
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import numpy as np
@@ -38,34 +40,6 @@ def assert_hint(feedback, words):
     assert not feedback.passed
     assert feedback.status == "incorrect"
     assert words in feedback.message, feedback.message
-
-
-# -- the registry ---------------------------------------------------------------------------------
-def test_lecture02_has_its_four_exercises(ex):
-    assert sorted(vars(ex)) == ["damped_eom", "natural_frequency", "spring_mass_eom",
-                                "steady_state_amplitude"]
-    assert rd.checking.exercises(2).damped_eom is ex.damped_eom
-    for exercise in vars(ex).values():
-        assert exercise.lecture == "02"
-        assert exercise.hint_text and exercise.solution_text and exercise.title
-
-
-@pytest.mark.parametrize("name", ["spring_mass_eom", "damped_eom", "natural_frequency",
-                                  "steady_state_amplitude"])
-@pytest.mark.parametrize("placeholder", [None, rd.checking.NOT_ATTEMPTED])
-def test_placeholder_is_not_attempted(ex, name, placeholder):
-    fb = getattr(ex, name).check(placeholder)
-    assert not fb.passed
-    assert fb.status == "not attempted"
-
-
-@pytest.mark.parametrize("name", ["spring_mass_eom", "damped_eom", "natural_frequency",
-                                  "steady_state_amplitude"])
-def test_nonsense_answers_are_invalid_not_errors(ex, name):
-    for answer in ["m*x'' + k*x", {"m": 1}, lambda: 0, sp.Symbol("zeta")]:
-        fb = getattr(ex, name).check(answer)
-        assert not fb.passed
-        assert fb.status == "invalid", fb
 
 
 # -- Exercise 2.1: spring-mass EOM ----------------------------------------------------------------

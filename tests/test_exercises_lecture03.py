@@ -1,8 +1,10 @@
 """The checked exercises of lecture 3 (the pendulum).
 
 For each exercise: right answers written in different ways pass, the known mistakes fail with
-their specific hint, a missing answer is "not attempted", and the expected answer itself is
-confirmed by an independent computation (sympy.physics.mechanics, integration, simulation).
+their specific hint, and the expected answer itself is confirmed by an independent computation
+(sympy.physics.mechanics, integration, simulation).
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import math
@@ -13,7 +15,6 @@ import sympy as sp
 from sympy.physics import mechanics as me
 
 import robodyn as rd
-from robodyn.checking import NOT_ATTEMPTED
 from robodyn.checking.lecture03 import HOLD
 
 ex = rd.checking.exercises("03")
@@ -29,38 +30,6 @@ def measured_period(traj):
     k = np.nonzero(np.sign(q[:-1]) != np.sign(q[1:]))[0]
     crossings = time[k] - q[k] * (time[k + 1] - time[k]) / (q[k + 1] - q[k])
     return 2 * np.mean(np.diff(crossings))
-
-
-def test_lecture03_registers_the_four_exercises():
-    assert set(vars(ex)) == {"pendulum_eom", "pivot_inertia", "natural_frequency",
-                             "holding_torque"}
-    for exercise in vars(ex).values():
-        assert exercise.lecture == "03"
-        assert exercise.hint_text and exercise.solution_text and exercise.title
-        assert exercise.solution() == exercise.solution_text
-
-
-@pytest.mark.parametrize("name", ["pendulum_eom", "pivot_inertia", "natural_frequency",
-                                  "holding_torque"])
-@pytest.mark.parametrize("blank", [None, NOT_ATTEMPTED])
-def test_a_missing_answer_is_not_attempted(name, blank):
-    fb = getattr(ex, name).check(blank)
-    assert fb.status == "not attempted"
-    assert not fb.passed
-
-
-@pytest.mark.parametrize("name, giveaways", [
-    ("pendulum_eom", ["m l² θ̈ + m g l sin θ", "l**2*m*Derivative"]),
-    ("pivot_inertia", ["I + m r²", "I + m*r**2"]),
-    ("natural_frequency", ["√(m g r", "sqrt(g*m*r"]),
-    ("holding_torque", ["10.6", "8.49"]),
-])
-def test_hints_and_diagnoses_do_not_give_the_answer_away(name, giveaways):
-    exercise = getattr(ex, name)
-    texts = [exercise.hint(), *exercise.mistakes()]
-    for text in texts:
-        for giveaway in giveaways:
-            assert giveaway not in text
 
 
 # -- 3.1 the pendulum's equation of motion ---------------------------------------------------

@@ -1,8 +1,10 @@
 """The checked exercises of lecture 4 (the 2R planar arm).
 
 For each exercise: right answers written in different ways pass, the known mistakes fail with
-their specific hint, a missing answer is "not attempted", and the expected answer itself is
-confirmed independently (symbolic Newton–Euler, the Christoffel construction, the model).
+their specific hint, and the expected answer itself is confirmed independently (symbolic
+Newton–Euler, the Christoffel construction, the model).
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import numpy as np
@@ -11,7 +13,6 @@ import sympy as sp
 
 import robodyn as rd
 from robodyn import newton_euler
-from robodyn.checking import NOT_ATTEMPTED
 from robodyn.checking.lecture04 import MISPRINTS, _rod_tau
 
 ex = rd.checking.exercises("04")
@@ -39,36 +40,6 @@ def vanishes(expr):
 def newton_euler_tau():
     """τ(q, q̇, q̈) of the 2R arm by symbolic Newton–Euler (no energies involved)."""
     return newton_euler.inverse_dynamics_symbolic([th1, th2], PARAMS)
-
-
-def test_lecture04_registers_the_four_exercises():
-    assert set(vars(ex)) == set(NAMES)
-    for exercise in vars(ex).values():
-        assert exercise.lecture == "04"
-        assert exercise.hint_text and exercise.solution_text and exercise.title
-        assert exercise.solution() == exercise.solution_text
-
-
-@pytest.mark.parametrize("name", NAMES)
-@pytest.mark.parametrize("blank", [None, NOT_ATTEMPTED])
-def test_a_missing_answer_is_not_attempted(name, blank):
-    fb = getattr(ex, name).check(blank)
-    assert fb.status == "not attempted"
-    assert not fb.passed
-
-
-@pytest.mark.parametrize("name, giveaways", [
-    ("mass_matrix", ["2 l1 r2", "l1 r2 c2", "l1*r2*cos"]),
-    ("coriolis_matrix", ["b s2", "sin(theta2", "sin θ2 θ̇"]),
-    ("gravity_vector", ["m1 r1 + m2 l1", "cos(theta1"]),
-    ("rod_arm_misprints", ["m2 l2²/3", "m2 l1 l2 s2 θ̇1 θ̇2", "l2**2*m2/3"]),
-])
-def test_hints_and_diagnoses_do_not_give_the_answer_away(name, giveaways):
-    exercise = getattr(ex, name)
-    texts = [exercise.hint(), *exercise.mistakes()]
-    for text in texts:
-        for giveaway in giveaways:
-            assert giveaway not in text
 
 
 def _values(expr, points):

@@ -1,8 +1,10 @@
 """The checked exercises of lecture 5 (the constrained pendulum).
 
 Right answers written in different ways pass, the known mistakes fail with their specific
-hint, a missing answer is "not attempted", and each expected answer is confirmed
-independently (the model's Jacobian, a simulation, the numeric multipliers).
+hint, and each expected answer is confirmed independently (the model's Jacobian, a
+simulation, the numeric multipliers).
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import numpy as np
@@ -10,7 +12,6 @@ import pytest
 import sympy as sp
 
 import robodyn as rd
-from robodyn.checking import NOT_ATTEMPTED
 from robodyn.checking.lecture05 import PASS_BOTTOM
 
 ex = rd.checking.exercises("05")
@@ -18,33 +19,6 @@ t = rd.t
 x, y = rd.dynamicsymbols("x y")
 m, l, g = sp.symbols("m l g", positive=True)
 th0 = sp.Symbol("theta_0", positive=True)
-NAMES = ["constraint_jacobian", "tension_at_bottom", "multiplier_value"]
-
-
-def test_lecture05_registers_the_three_exercises():
-    assert set(vars(ex)) == set(NAMES)
-    for exercise in vars(ex).values():
-        assert exercise.lecture == "05"
-        assert exercise.hint_text and exercise.solution_text and exercise.title
-
-
-@pytest.mark.parametrize("name", NAMES)
-@pytest.mark.parametrize("blank", [None, NOT_ATTEMPTED])
-def test_a_missing_answer_is_not_attempted(name, blank):
-    fb = getattr(ex, name).check(blank)
-    assert fb.status == "not attempted" and not fb.passed
-
-
-@pytest.mark.parametrize("name, giveaways", [
-    ("constraint_jacobian", ["[2x, 2y]", "2*x"]),
-    ("tension_at_bottom", ["3 - 2 cos", "3 - 2*cos"]),
-    ("multiplier_value", ["10.63", "17.01"]),
-])
-def test_hints_and_diagnoses_do_not_give_the_answer_away(name, giveaways):
-    exercise = getattr(ex, name)
-    for text in [exercise.hint(), *exercise.mistakes()]:
-        for giveaway in giveaways:
-            assert giveaway not in text
 
 
 # -- 5.1 -------------------------------------------------------------------------------------

@@ -1,8 +1,10 @@
 """The checked exercises of lecture 6 (friction, tip forces, reflected inertia, motor torque).
 
 Right answers written in different ways pass, the known mistakes fail with their specific
-hint, a missing answer is "not attempted", and each expected answer agrees with the library's
-model of the arm (friction forces, tip force, rotor inertia, gravity vector), built another way.
+hint, and each expected answer agrees with the library's model of the arm (friction forces,
+tip force, rotor inertia, gravity vector), built another way.
+
+The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
 """
 
 import numpy as np
@@ -11,7 +13,6 @@ import sympy as sp
 
 import robodyn as rd
 from robodyn.actuators import with_rotor_inertia
-from robodyn.checking import NOT_ATTEMPTED
 from robodyn.checking.lecture06 import HOLD
 
 ex = rd.checking.exercises("06")
@@ -22,34 +23,6 @@ d1, d2 = sp.symbols("d1 d2", nonnegative=True)
 l1, l2 = sp.symbols("l1 l2", positive=True)
 Fx, Fy = sp.symbols("Fx Fy", real=True)
 N, Jm = sp.symbols("N J_m", positive=True)
-NAMES = ["viscous_friction", "pressing_torques", "reflected_inertia", "holding_motor_torque"]
-
-
-def test_lecture06_registers_the_four_exercises():
-    assert set(vars(ex)) == set(NAMES)
-    for exercise in vars(ex).values():
-        assert exercise.lecture == "06"
-        assert exercise.hint_text and exercise.solution_text and exercise.title
-
-
-@pytest.mark.parametrize("name", NAMES)
-@pytest.mark.parametrize("blank", [None, NOT_ATTEMPTED])
-def test_a_missing_answer_is_not_attempted(name, blank):
-    fb = getattr(ex, name).check(blank)
-    assert fb.status == "not attempted" and not fb.passed
-
-
-@pytest.mark.parametrize("name, giveaways", [
-    ("viscous_friction", ["-d1", "-d2 θ̇₂"]),
-    ("pressing_torques", ["τ = Jᵀ F"]),
-    ("reflected_inertia", ["N² J_m", "N**2"]),
-    ("holding_motor_torque", ["0.152", "15.2"]),
-])
-def test_hints_and_diagnoses_do_not_give_the_answer_away(name, giveaways):
-    exercise = getattr(ex, name)
-    for text in [exercise.hint(), *exercise.mistakes()]:
-        for giveaway in giveaways:
-            assert giveaway not in text
 
 
 # -- 6.1 viscous friction -----------------------------------------------------------------------
