@@ -19,8 +19,9 @@ import io
 from functools import lru_cache
 
 import ipywidgets as W
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
@@ -35,6 +36,40 @@ _PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
           "energy": lambda tr, ax: plot_energy(tr, ax),
           "phase": lambda tr, ax: plot_phase(tr, 0, ax),
           "arm": lambda tr, ax: plot_arm(tr, ax=ax)}
+
+
+_DPI = 80  # the explorer's pictures: 336 x 240 pixels per plot
+
+
+def _new_figure(k):
+    """A figure of k plots side by side, outside pyplot, with a canvas of its own."""
+    fig = Figure(figsize=(4.2 * k, 3.0), dpi=_DPI)
+    # a canvas that stays: savefig on a figure without one makes a new renderer each
+    # time, which measures every text (and parses every $...$ label) anew
+    FigureCanvasAgg(fig)
+    axes = list(fig.subplots(1, k, squeeze=False)[0])
+    # a fixed layout: re-running a layout engine on every slider move is slow
+    fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17, top=0.95,
+                        wspace=0.3)
+    for ax in axes:
+        ax.locator_params(nbins=4)  # tick labels are much of the cost of a picture
+    return fig, axes
+
+
+def _replot(ax, plot, traj):
+    """Draw `traj` on `ax` in place of the previous picture, keeping the Axes itself.
+
+    Only the data artists and the legend are made again: ax.clear() would also
+    rebuild every tick, tick label and axis label, which is most of a redraw.
+    """
+    for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts]:
+        artist.remove()
+    if ax.get_legend() is not None:
+        ax.get_legend().remove()
+    ax.relim()  # the data limits of nothing: the new lines set them
+    ax.set_autoscale_on(True)  # a plot may have fixed the limits last time
+    ax.set_prop_cycle(None)  # the lines take the same colours as on the first draw
+    plot(traj, ax)
 
 
 class Explorer:
@@ -123,29 +158,21 @@ class Explorer:
                         rtol=1e-8, atol=1e-10)
 
     def figure(self):
-        """The figure of the current simulation, redrawn in place (closed from pyplot)."""
+        """The figure of the current simulation, redrawn in place (never shown by pyplot)."""
         self.trajectory = self.simulate()
         if self._figure is None:
-            k = len(self.plots)
-            fig, axes = plt.subplots(1, k, figsize=(4.2 * k, 3.0), squeeze=False)
-            # a fixed layout: re-running a layout engine on every slider move is slow
-            fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17,
-                                top=0.95, wspace=0.3)
-            plt.close(fig)
-            self._figure, self._axes = fig, list(axes[0])
+            self._figure, self._axes = _new_figure(len(self.plots))
         for ax, p in zip(self._axes, self.plots, strict=True):
-            ax.clear()
-            _PLOTS[p](self.trajectory, ax)
-            ax.locator_params(nbins=4)  # tick labels are most of the cost of a redraw
+            _replot(ax, _PLOTS[p], self.trajectory)
         return self._figure
 
     def update(self):
         """Re-simulate, redraw and show the new picture in the widget's output area."""
         fig = self.figure()
-        # one PNG at a fixed size, rendered here: displaying the figure itself would let
-        # the inline backend draw it twice (once to find a tight bounding box)
         buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=80)
+        # the figure's own canvas at its own dpi: its renderer, and with it the cached
+        # size of every text, is kept from one update to the next
+        fig.savefig(buffer, format="png", dpi=_DPI, pil_kwargs={"compress_level": 1})
         self.png = buffer.getvalue()
         from IPython import get_ipython
         if get_ipython() is None:  # plain Python: no notebook to show it in
