@@ -1,6 +1,7 @@
 """Figures and explorers (headless: conftest sets MPLBACKEND=Agg)."""
 
 import base64
+import io
 
 import matplotlib
 import matplotlib.pyplot as plt
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 from matplotlib.axes import Axes
 from numpy.testing import assert_allclose
+from PIL import Image
 
 import robodyn as rd
 from robodyn.plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
@@ -233,3 +235,89 @@ def test_explorer_rejects_a_wrong_system_or_params():
         rd.widgets.explore("pendulum", PEND)
     with pytest.raises(ValueError, match=r"^params is missing 'g'"):
         rd.widgets.explore(rd.models.pendulum(), {"m": 1.0, "l": 1.0})
+
+
+# -- the explorer redraws in place: what it shows must be what a fresh draw shows -------
+def pixels(png):
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+
+
+SETUPS = {  # system, params, q0, t_end, plots, slider moves
+    "pendulum": (rd.models.pendulum, PEND, [0.3], 6.0, ("q", "qd", "energy", "phase", "arm"),
+                 [("q0[0]", 2.0), ("l", 0.4)]),
+    "damped spring": (lambda: rd.models.spring_mass(damping=True),
+                      {"m": 0.5, "k": 8.0, "c": 0.0}, [0.1], 8.0, ("q", "energy"),
+                      [("c", 0.8), ("k", 20.0), ("q0[0]", -0.02)]),
+}
+
+
+@pytest.mark.parametrize("name", SETUPS)
+def test_explorer_picture_after_moves_is_a_fresh_explorers(name, capsys):
+    make, params, q0, t_end, plots, moves = SETUPS[name]
+    ex = rd.widgets.explore(make(), params, q0=q0, t_end=t_end, plots=plots)
+    first = ex.png
+    state = dict(params)
+    for slider, value in moves:
+        ex.sliders[slider].value = value
+        if slider.startswith("q0"):
+            q0 = [value]
+        else:
+            state[slider] = value
+        fresh = rd.widgets.explore(make(), state, q0=q0, t_end=t_end, plots=plots)
+        # limits, ticks, colours, legends: all as if drawn from scratch
+        assert_allclose(pixels(ex.png), pixels(fresh.png), atol=0)
+        assert ex.png != first
+    capsys.readouterr()
+
+
+ARM2 = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 0.8, "r1": 0.5, "r2": 0.4, "I1": 0.1,
+        "I2": 0.05, "g": 9.81}
+
+
+def test_explorer_lines_are_the_new_trajectory(capsys):
+    ex = rd.widgets.explore(rd.models.planar_arm(2), ARM2, q0=[0.2, 0.5], t_end=2.0,
+                            plots=("arm", "q", "phase"))
+    arm_ax, q_ax, phase_ax = ex._figure.axes
+    counts = [len(ax.get_lines()) for ax in ex._figure.axes]
+    colours = [line.get_color() for line in q_ax.get_lines()]
+    old = ex.trajectory
+    ex.sliders["m2"].value = 2.5
+    tr = ex.trajectory
+    assert tr is not old and not np.allclose(tr.q[-1], old.q[-1])
+    for k, line in enumerate(data_lines(q_ax)):
+        assert_allclose(line.get_xdata(), tr.t)
+        assert_allclose(line.get_ydata(), tr.q[:, k])
+    assert [line.get_color() for line in q_ax.get_lines()] == colours
+    tip = rd.plotting.arm_points(tr)[:, -1]
+    assert_allclose(data_lines(arm_ax)[0].get_xydata(), tip)
+    curve = max(phase_ax.get_lines(), key=lambda line: len(line.get_xdata()))
+    assert_allclose(curve.get_xdata(), tr.q[:, 0])
+    # nothing piles up: as many lines and one legend per plot, as after the first draw
+    assert [len(ax.get_lines()) for ax in ex._figure.axes] == counts
+    assert all(len([c for c in ax.get_children() if isinstance(c, matplotlib.legend.Legend)])
+               == 1 for ax in ex._figure.axes)
+    capsys.readouterr()
+
+
+def test_explorer_limits_follow_the_data_both_ways(explorer):
+    ax = explorer._figure.axes[0]  # q against time
+    explorer.sliders["q0[0]"].value = 2.5
+    explorer._figure.canvas.draw()
+    low, high = ax.get_ylim()
+    assert low < -2.4 and high > 2.4
+    explorer.sliders["q0[0]"].value = 0.1  # smaller again: the limits shrink with it
+    low, high = ax.get_ylim()
+    assert -0.2 < low < -0.09 and 0.09 < high < 0.2
+    energy = explorer._figure.axes[1]
+    E = explorer.trajectory.energy
+    low, high = energy.get_ylim()
+    assert low < E.min() and E.max() < high and high - low < 2 * E[0]
+
+
+def test_explorer_picture_changes_with_a_slider_and_comes_back(explorer):
+    first = explorer.png
+    explorer.sliders["g"].value = 3.0
+    assert pixels(explorer.png).shape == pixels(first).shape
+    assert np.any(pixels(explorer.png) != pixels(first))
+    explorer.sliders["g"].value = PEND["g"]
+    assert explorer.png == first

@@ -59,13 +59,12 @@ def _new_figure(k):
 def _replot(ax, plot, traj):
     """Draw `traj` on `ax` in place of the previous picture, keeping the Axes itself.
 
-    Only the data artists and the legend are made again: ax.clear() would also
-    rebuild every tick, tick label and axis label, which is most of a redraw.
+    Only the data artists and the legend (ax.legend replaces the old one) are made
+    again: ax.clear() would also rebuild every tick, tick label and axis label, which
+    is most of a redraw.
     """
     for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts]:
         artist.remove()
-    if ax.get_legend() is not None:
-        ax.get_legend().remove()
     ax.relim()  # the data limits of nothing: the new lines set them
     ax.set_autoscale_on(True)  # a plot may have fixed the limits last time
     ax.set_prop_cycle(None)  # the lines take the same colours as on the first draw
