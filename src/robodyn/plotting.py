@@ -99,12 +99,19 @@ def plot_energy(traj, ax=None, relative=False):
     else:
         ax.plot(traj.t, E, color="C3")
         ax.set_ylabel("energy $E = T + V$")
-        span = np.ptp(E)
-        if span < 1e-6 * max(abs(E[0]), 1e-12):  # constant: don't magnify round-off
-            ax.set_ylim(E[0] - 0.5 * abs(E[0]) - 1e-12, E[0] + 0.5 * abs(E[0]) + 1e-12)
+        limits = _flat_energy_limits(E)
+        if limits is not None:
+            ax.set_ylim(*limits)
     ax.set_xlabel("time t [s]")
     ax.grid(alpha=0.3)
     return ax
+
+
+def _flat_energy_limits(E):
+    """y limits for an energy that is constant to round-off (else None): not magnified."""
+    if np.ptp(E) < 1e-6 * max(abs(E[0]), 1e-12):
+        return E[0] - 0.5 * abs(E[0]) - 1e-12, E[0] + 0.5 * abs(E[0]) + 1e-12
+    return None
 
 
 def plot_phase(traj, coordinate=0, ax=None):
@@ -245,12 +252,12 @@ def plot_arm(traj, snapshots=6, ax=None):
         raise ValueError(f"snapshots must be a positive whole number, got {snapshots!r}")
     ax = _axes(ax)
     ax.plot(points[:, -1, 0], points[:, -1, 1], color="C1", lw=1, label="tip path")
-    for k, i in enumerate(np.linspace(0, len(points) - 1, snapshots).round().astype(int)):
+    for k, i in enumerate(_snapshot_samples(len(points), snapshots)):
         shade = 0.25 + 0.75 * (k + 1) / snapshots
         ax.plot(points[i, :, 0], points[i, :, 1], "o-", color="C0", alpha=shade, lw=2.5,
                 mfc="white", label="arm" if k == snapshots - 1 else None)
     ax.plot([0], [0], "ks", ms=7)
-    reach = np.abs(points).max() * 1.1 or 1.0
+    reach = _reach(points)
     ax.set_xlim(-reach, reach)
     ax.set_ylim(-reach, reach)
     ax.set_aspect("equal")
@@ -259,6 +266,16 @@ def plot_arm(traj, snapshots=6, ax=None):
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     return ax
+
+
+def _snapshot_samples(samples, snapshots):
+    """Which of `samples` samples plot_arm draws as its `snapshots` snapshots."""
+    return np.linspace(0, samples - 1, snapshots).round().astype(int)
+
+
+def _reach(points):
+    """Half the width of plot_arm's square view: all the points and a margin."""
+    return np.abs(points).max() * 1.1 or 1.0
 
 
 def plot_tracking_error(runs, reference, expected=None, axes=None):

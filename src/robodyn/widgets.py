@@ -23,20 +23,13 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from . import plotting
 from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
 from .numeric import bind_parameters
-from .plotting import coordinate_label, plot_arm, plot_energy, plot_phase, plot_time_series
 from .simulate import simulate
 
 __all__ = ["Explorer", "explore"]
-
-_PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
-          "qd": lambda tr, ax: plot_time_series(tr, "qd", ax),
-          "energy": lambda tr, ax: plot_energy(tr, ax),
-          "phase": lambda tr, ax: plot_phase(tr, 0, ax),
-          "arm": lambda tr, ax: plot_arm(tr, ax=ax)}
-
 
 _DPI = 80  # the explorer's pictures: 336 x 240 pixels per plot
 
@@ -56,19 +49,58 @@ def _new_figure(k):
     return fig, axes
 
 
-def _replot(ax, plot, traj):
-    """Draw `traj` on `ax` in place of the previous picture, keeping the Axes itself.
+# Each plot is drawn once by its rd.plotting function; after that a slider move only
+# gives the same lines new data and the Axes new limits. Making the lines, legends and
+# ticks again (ax.clear() and replot) was most of the cost of an update. Each update
+# below knows the lines its plotting function makes, in order.
 
-    Only the data artists and the legend (ax.legend replaces the old one) are made
-    again: ax.clear() would also rebuild every tick, tick label and axis label, which
-    is most of a redraw.
-    """
-    for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts]:
-        artist.remove()
-    ax.relim()  # the data limits of nothing: the new lines set them
-    ax.set_autoscale_on(True)  # a plot may have fixed the limits last time
-    ax.set_prop_cycle(None)  # the lines take the same colours as on the first draw
-    plot(traj, ax)
+def _autoscale(ax):
+    ax.relim()
+    ax.autoscale_view()
+
+
+def _update_series(which):
+    def update(traj, ax, lines):  # plot_time_series: one line per coordinate
+        values = getattr(traj, which)
+        for k, line in enumerate(lines):
+            line.set_data(traj.t, values[:, k])
+        _autoscale(ax)
+    return update
+
+
+def _update_energy(traj, ax, lines):  # plot_energy: one line
+    lines[0].set_data(traj.t, traj.energy)
+    ax.set_autoscale_on(True)  # a constant energy fixed the limits last time
+    _autoscale(ax)
+    limits = plotting._flat_energy_limits(traj.energy)
+    if limits is not None:
+        ax.set_ylim(*limits)
+
+
+def _update_phase(traj, ax, lines):  # plot_phase: the curve, then its start
+    curve, start = lines
+    curve.set_data(traj.q[:, 0], traj.qd[:, 0])
+    start.set_data(traj.q[:1, 0], traj.qd[:1, 0])
+    _autoscale(ax)
+
+
+def _update_arm(traj, ax, lines):  # plot_arm: the tip's path, the snapshots, the base
+    points = plotting.arm_points(traj)
+    path, *snapshots, _ = lines
+    path.set_data(points[:, -1, 0], points[:, -1, 1])
+    for line, i in zip(snapshots, plotting._snapshot_samples(len(points), len(snapshots)),
+                       strict=True):
+        line.set_data(points[i, :, 0], points[i, :, 1])
+    reach = plotting._reach(points)
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+
+
+_PLOTS = {"q": (lambda tr, ax: plotting.plot_time_series(tr, "q", ax), _update_series("q")),
+          "qd": (lambda tr, ax: plotting.plot_time_series(tr, "qd", ax), _update_series("qd")),
+          "energy": (lambda tr, ax: plotting.plot_energy(tr, ax), _update_energy),
+          "phase": (lambda tr, ax: plotting.plot_phase(tr, 0, ax), _update_phase),
+          "arm": (lambda tr, ax: plotting.plot_arm(tr, ax=ax), _update_arm)}
 
 
 class Explorer:
@@ -133,7 +165,7 @@ class Explorer:
                                           step=(high - low) / 100, description=name,
                                           continuous_update=False)
         for k, c in enumerate(self.system.coordinates):
-            label = coordinate_label(str(c.func))
+            label = plotting.coordinate_label(str(c.func))
             reach = max(np.pi, 2 * abs(float(self.q0[k])))  # the slider must hold q0
             sliders[f"q0[{k}]"] = W.FloatSlider(
                 value=float(self.q0[k]), min=-reach, max=reach, step=0.01,
@@ -161,8 +193,13 @@ class Explorer:
         self.trajectory = self.simulate()
         if self._figure is None:
             self._figure, self._axes = _new_figure(len(self.plots))
-        for ax, p in zip(self._axes, self.plots, strict=True):
-            _replot(ax, _PLOTS[p], self.trajectory)
+            self._lines = []
+            for ax, p in zip(self._axes, self.plots, strict=True):
+                _PLOTS[p][0](self.trajectory, ax)
+                self._lines.append(list(ax.get_lines()))
+        else:
+            for ax, p, lines in zip(self._axes, self.plots, self._lines, strict=True):
+                _PLOTS[p][1](self.trajectory, ax, lines)
         return self._figure
 
     def update(self):
