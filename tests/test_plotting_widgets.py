@@ -242,12 +242,16 @@ def pixels(png):
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
 
 
+ARM2 = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 0.8, "r1": 0.5, "r2": 0.4, "I1": 0.1,
+        "I2": 0.05, "g": 9.81}
 SETUPS = {  # system, params, q0, t_end, plots, slider moves
     "pendulum": (rd.models.pendulum, PEND, [0.3], 6.0, ("q", "qd", "energy", "phase", "arm"),
                  [("q0[0]", 2.0), ("l", 0.4)]),
     "damped spring": (lambda: rd.models.spring_mass(damping=True),
                       {"m": 0.5, "k": 8.0, "c": 0.0}, [0.1], 8.0, ("q", "energy"),
                       [("c", 0.8), ("k", 20.0), ("q0[0]", -0.02)]),
+    "2R arm": (lambda: rd.models.planar_arm(2), ARM2, [0.2, 0.5], 2.0, ("arm", "q"),
+               [("m2", 2.5), ("q0[1]", -1.0), ("l2", 0.3)]),
 }
 
 
@@ -256,11 +260,11 @@ def test_explorer_picture_after_moves_is_a_fresh_explorers(name, capsys):
     make, params, q0, t_end, plots, moves = SETUPS[name]
     ex = rd.widgets.explore(make(), params, q0=q0, t_end=t_end, plots=plots)
     first = ex.png
-    state = dict(params)
+    state, q0 = dict(params), list(q0)
     for slider, value in moves:
         ex.sliders[slider].value = value
-        if slider.startswith("q0"):
-            q0 = [value]
+        if slider.startswith("q0["):
+            q0[int(slider[3])] = value
         else:
             state[slider] = value
         fresh = rd.widgets.explore(make(), state, q0=q0, t_end=t_end, plots=plots)
@@ -270,8 +274,16 @@ def test_explorer_picture_after_moves_is_a_fresh_explorers(name, capsys):
     capsys.readouterr()
 
 
-ARM2 = {"m1": 1.0, "m2": 1.0, "l1": 1.0, "l2": 0.8, "r1": 0.5, "r2": 0.4, "I1": 0.1,
-        "I2": 0.05, "g": 9.81}
+def test_explorer_motion_is_accurate(capsys):
+    # the conservative 2R arm: q as from a much tighter integration, and its energy kept
+    # well inside what plot_energy draws as constant (1e-6)
+    ex = rd.widgets.explore(rd.models.planar_arm(2), ARM2, q0=[0.2, 0.5], t_end=4.0)
+    tr = ex.trajectory
+    ref = rd.simulate(tr.model, [0.2, 0.5], [0.0, 0.0], (0, 4.0), t_eval=tr.t,
+                      rtol=1e-13, atol=1e-14)
+    assert np.max(np.abs(tr.q - ref.q)) < 1e-7 * np.ptp(ref.q)
+    assert np.ptp(tr.energy) < 1e-7 * np.max(np.abs(tr.energy))
+    capsys.readouterr()
 
 
 def test_explorer_lines_are_the_new_trajectory(capsys):
