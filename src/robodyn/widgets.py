@@ -207,9 +207,12 @@ class Explorer:
     def update(self):
         """Re-simulate, redraw and show the new picture in the widget's output area."""
         fig = self.figure()
+        # one PNG at a fixed size, rendered here: displaying the figure itself would let
+        # the inline backend draw it twice (once to find a tight bounding box). The
+        # figure's own canvas at its own dpi keeps its renderer, and with it the cached
+        # size of every text; zlib's fastest level takes about a third less time, for a
+        # file about a tenth larger
         buffer = io.BytesIO()
-        # the figure's own canvas at its own dpi: its renderer, and with it the cached
-        # size of every text, is kept from one update to the next
         fig.savefig(buffer, format="png", dpi=_DPI, pil_kwargs={"compress_level": 1})
         self.png = buffer.getvalue()
         from IPython import get_ipython
