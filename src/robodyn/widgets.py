@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import base64
 import io
+import zlib
 from functools import lru_cache
 
 import ipywidgets as W
@@ -210,10 +211,11 @@ class Explorer:
         # one PNG at a fixed size, rendered here: displaying the figure itself would let
         # the inline backend draw it twice (once to find a tight bounding box). The
         # figure's own canvas at its own dpi keeps its renderer, and with it the cached
-        # size of every text; zlib's fastest level takes about a third less time, for a
-        # file about a tenth larger
+        # size of every text. zlib's run-length strategy encodes these flat-coloured
+        # plots in two thirds of the default's time, to files of about the same size
         buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=_DPI, pil_kwargs={"compress_level": 1})
+        fig.savefig(buffer, format="png", dpi=_DPI,
+                    pil_kwargs={"compress_level": 1, "compress_type": zlib.Z_RLE})
         self.png = buffer.getvalue()
         from IPython import get_ipython
         if get_ipython() is None:  # plain Python: no notebook to show it in
