@@ -186,8 +186,13 @@ def widget_update():
 
     def move():  # the slider moves: simulated, drawn and rendered to the PNG it shows
         slider.value = float(next(values))
-    row("widget update of the 2R explorer (sim + PNG)", median_time(move, repeat=7),
-        None, "goal <= 100 ms")
+    update = median_time(move, repeat=7)
+    row("widget update of the 2R explorer (sim + PNG)", update, None, "goal <= 100 ms")
+    # where it goes, at the last slider value: figure() simulates and redraws in place
+    sim = median_time(explorer.simulate, repeat=7)
+    figure = median_time(explorer.figure, repeat=7)
+    print(f"  {'  simulate / redraw / PNG (separate medians)':<46} {fmt(sim):>10} "
+          f"{fmt(max(figure - sim, 0)):>10} {fmt(max(update - figure, 0)):>10}")
 
 
 def import_time():
