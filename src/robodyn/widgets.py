@@ -16,25 +16,92 @@ from __future__ import annotations
 
 import base64
 import io
+import zlib
 from functools import lru_cache
 
 import ipywidgets as W
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
+from . import plotting
 from ._validate import check_real, check_state
 from .lagrange import LagrangianSystem
 from .numeric import bind_parameters
-from .plotting import coordinate_label, plot_arm, plot_energy, plot_phase, plot_time_series
 from .simulate import simulate
 
 __all__ = ["Explorer", "explore"]
 
-_PLOTS = {"q": lambda tr, ax: plot_time_series(tr, "q", ax),
-          "qd": lambda tr, ax: plot_time_series(tr, "qd", ax),
-          "energy": lambda tr, ax: plot_energy(tr, ax),
-          "phase": lambda tr, ax: plot_phase(tr, 0, ax),
-          "arm": lambda tr, ax: plot_arm(tr, ax=ax)}
+_DPI = 80  # the explorer's pictures: 336 x 240 pixels per plot
+
+
+def _new_figure(k):
+    """A figure of k plots side by side, outside pyplot, with a canvas of its own."""
+    fig = Figure(figsize=(4.2 * k, 3.0), dpi=_DPI)
+    # a canvas that stays: savefig on a figure without one makes a new renderer each
+    # time, which measures every text (and parses every $...$ label) anew
+    FigureCanvasAgg(fig)
+    axes = list(fig.subplots(1, k, squeeze=False)[0])
+    # a fixed layout: re-running a layout engine on every slider move is slow
+    fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17, top=0.95,
+                        wspace=0.3)
+    for ax in axes:
+        ax.locator_params(nbins=4)  # tick labels are much of the cost of a picture
+    return fig, axes
+
+
+# Each plot is drawn once by its rd.plotting function; after that a slider move only
+# gives the same lines new data and the Axes new limits. Making the lines, legends and
+# ticks again (ax.clear() and replot) was most of the cost of an update. Each update
+# below knows the lines its plotting function makes, in order.
+
+def _autoscale(ax):
+    ax.relim()
+    ax.autoscale_view()
+
+
+def _update_series(which):
+    def update(traj, ax, lines):  # plot_time_series: one line per coordinate
+        values = getattr(traj, which)
+        for k, line in enumerate(lines):
+            line.set_data(traj.t, values[:, k])
+        _autoscale(ax)
+    return update
+
+
+def _update_energy(traj, ax, lines):  # plot_energy: one line
+    lines[0].set_data(traj.t, traj.energy)
+    ax.set_autoscale_on(True)  # a constant energy fixed the limits last time
+    _autoscale(ax)
+    limits = plotting._flat_energy_limits(traj.energy)
+    if limits is not None:
+        ax.set_ylim(*limits)
+
+
+def _update_phase(traj, ax, lines):  # plot_phase: the curve, then its start
+    curve, start = lines
+    curve.set_data(traj.q[:, 0], traj.qd[:, 0])
+    start.set_data(traj.q[:1, 0], traj.qd[:1, 0])
+    _autoscale(ax)
+
+
+def _update_arm(traj, ax, lines):  # plot_arm: the tip's path, the snapshots, the base
+    points = plotting.arm_points(traj)
+    path, *snapshots, _ = lines
+    path.set_data(points[:, -1, 0], points[:, -1, 1])
+    for line, i in zip(snapshots, plotting._snapshot_samples(len(points), len(snapshots)),
+                       strict=True):
+        line.set_data(points[i, :, 0], points[i, :, 1])
+    reach = plotting._reach(points)
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+
+
+_PLOTS = {"q": (lambda tr, ax: plotting.plot_time_series(tr, "q", ax), _update_series("q")),
+          "qd": (lambda tr, ax: plotting.plot_time_series(tr, "qd", ax), _update_series("qd")),
+          "energy": (lambda tr, ax: plotting.plot_energy(tr, ax), _update_energy),
+          "phase": (lambda tr, ax: plotting.plot_phase(tr, 0, ax), _update_phase),
+          "arm": (lambda tr, ax: plotting.plot_arm(tr, ax=ax), _update_arm)}
 
 
 class Explorer:
@@ -99,7 +166,7 @@ class Explorer:
                                           step=(high - low) / 100, description=name,
                                           continuous_update=False)
         for k, c in enumerate(self.system.coordinates):
-            label = coordinate_label(str(c.func))
+            label = plotting.coordinate_label(str(c.func))
             reach = max(np.pi, 2 * abs(float(self.q0[k])))  # the slider must hold q0
             sliders[f"q0[{k}]"] = W.FloatSlider(
                 value=float(self.q0[k]), min=-reach, max=reach, step=0.01,
@@ -119,33 +186,36 @@ class Explorer:
     def simulate(self):
         """Simulate with the slider values; returns the Trajectory."""
         values, q0 = self._current()
+        # LSODA at 1e-10 is more accurate than DOP853 at 1e-8 (q and energy) on the
+        # lecture systems and takes fewer of solve_ivp's costly Python-level steps
         return simulate(self._model(values), q0, self.qd0, (0.0, self.t_end), tau=self.tau,
-                        rtol=1e-8, atol=1e-10)
+                        method="LSODA", rtol=1e-10, atol=1e-12)
 
     def figure(self):
-        """The figure of the current simulation, redrawn in place (closed from pyplot)."""
+        """The figure of the current simulation, redrawn in place (never shown by pyplot)."""
         self.trajectory = self.simulate()
         if self._figure is None:
-            k = len(self.plots)
-            fig, axes = plt.subplots(1, k, figsize=(4.2 * k, 3.0), squeeze=False)
-            # a fixed layout: re-running a layout engine on every slider move is slow
-            fig.subplots_adjust(left=0.6 / (4.2 * k) * 1.6, right=0.98, bottom=0.17,
-                                top=0.95, wspace=0.3)
-            plt.close(fig)
-            self._figure, self._axes = fig, list(axes[0])
-        for ax, p in zip(self._axes, self.plots, strict=True):
-            ax.clear()
-            _PLOTS[p](self.trajectory, ax)
-            ax.locator_params(nbins=4)  # tick labels are most of the cost of a redraw
+            self._figure, self._axes = _new_figure(len(self.plots))
+            self._lines = []
+            for ax, p in zip(self._axes, self.plots, strict=True):
+                _PLOTS[p][0](self.trajectory, ax)
+                self._lines.append(list(ax.get_lines()))
+        else:
+            for ax, p, lines in zip(self._axes, self.plots, self._lines, strict=True):
+                _PLOTS[p][1](self.trajectory, ax, lines)
         return self._figure
 
     def update(self):
         """Re-simulate, redraw and show the new picture in the widget's output area."""
         fig = self.figure()
         # one PNG at a fixed size, rendered here: displaying the figure itself would let
-        # the inline backend draw it twice (once to find a tight bounding box)
+        # the inline backend draw it twice (once to find a tight bounding box). The
+        # figure's own canvas at its own dpi keeps its renderer, and with it the cached
+        # size of every text. zlib's run-length strategy encodes these flat-coloured
+        # plots in two thirds of the default's time, to files of about the same size
         buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=80)
+        fig.savefig(buffer, format="png", dpi=_DPI,
+                    pil_kwargs={"compress_level": 1, "compress_type": zlib.Z_RLE})
         self.png = buffer.getvalue()
         from IPython import get_ipython
         if get_ipython() is None:  # plain Python: no notebook to show it in
