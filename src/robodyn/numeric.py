@@ -23,7 +23,7 @@ Example:
 
 from __future__ import annotations
 
-import itertools
+import functools
 import math
 
 import numpy as np
@@ -133,7 +133,9 @@ class _Compiled:
                       "E": _Batch(qvt, E, p),
                       # the whole inverse dynamics as one expression list: no (N, n, n) M
                       "tau": _cheapest([*q, *v, *a, time], taus, p)}
-        self.rhs_source = _rhs_source(n, M, hs, q, v, time, p)
+        # the right-hand side takes the form of h that is cheaper in the batch code too
+        chosen = self.batch["h"]
+        self.rhs_source = _rhs_source(n, M, hs[chosen.costs.index(chosen.cost)], q, v, time, p)
         self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
 
 
@@ -142,26 +144,34 @@ class _Batch:
 
     ``constants(*params)`` gives the numbers the parameters fold into, computed once
     per parameter set; ``function(*state, *constants)`` evaluates the expressions.
+    Both are generated on first use (a NumericModel needs only some of them, and of
+    equivalent forms only the cheapest), ``cost`` at once.
     """
 
     def __init__(self, args, exprs, params):
         hoisted, constants = _hoist_constants(exprs, set(params))
-        names = [sp.Symbol(k, real=True) for k in constants]
-        program, reduced = _trig_cse(hoisted)
+        self._arguments = [*args, *(sp.Symbol(k, real=True) for k in constants)]
+        self._params, self._hoisted = list(params), hoisted
+        self._constant_exprs = list(constants.values())
+        self._program = _trig_cse(hoisted)
+        program, reduced = self._program
         #: operations per sample (sympy's count), to choose between equivalent forms
         self.cost = sp.count_ops([e for _, e in program] + list(reduced))
-        self.function = sp.lambdify([*args, *names], hoisted, modules="numpy",
-                                    cse=lambda _: (program, reduced))
-        self.constants = sp.lambdify(list(params), list(constants.values()), modules="math")
-        self._scalar_recipe = ([*args, *names], hoisted)
 
-    @property
+    @functools.cached_property
+    def function(self):
+        return sp.lambdify(self._arguments, self._hoisted, modules="numpy",
+                           cse=lambda _: self._program)
+
+    @functools.cached_property
+    def constants(self):
+        return sp.lambdify(self._params, self._constant_exprs, modules="math")
+
+    @functools.cached_property
     def scalar(self):
-        """The same function for one state of plain floats (the `math` module), made
-        on first use: a controller calls it at every step of the integrator."""
-        if getattr(self, "_scalar", None) is None:
-            self._scalar = sp.lambdify(*self._scalar_recipe, modules="math", cse=True)
-        return self._scalar
+        """The same function for one state of plain floats (the `math` module): a
+        controller calls it at every step of the integrator."""
+        return sp.lambdify(self._arguments, self._hoisted, modules="math", cse=True)
 
 
 def _cheapest(args, variants, params):
@@ -200,12 +210,11 @@ def _trig_cse(exprs):
     return program + list(rest), list(reduced)
 
 
-def _rhs_source(n, M, hs, q, v, time, p):
+def _rhs_source(n, M, h, q, v, time, p):
     """Python source of f(time, y, tau) = (q̇, M⁻¹ (τ - h)) for plain floats.
 
-    `hs` holds equivalent forms of h (e.g. C q̇ + G - Q and a recursion at q̈ = 0);
-    the cheapest is used. M⁻¹ is applied in closed form for n ≤ 2 and by an
-    unrolled Cholesky factorization (M is symmetric positive definite) above.
+    M⁻¹ is applied in closed form for n ≤ 2 and by an unrolled Cholesky
+    factorization (M is symmetric positive definite) above.
     """
     from sympy.printing.pycode import PythonCodePrinter
 
@@ -216,7 +225,7 @@ def _rhs_source(n, M, hs, q, v, time, p):
     # number, but the factored form can share more: keep whichever needs fewer operations
     variants = []
     forms_of_M = ([M[i * n + j] for i, j in upper], [sp.expand(M[i * n + j]) for i, j in upper])
-    for entries, h in itertools.product(forms_of_M, hs):
+    for entries in forms_of_M:
         exprs, constants = _hoist_constants(entries + h, set(p))
         replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"))
         cost = sp.count_ops([e for _, e in replacements] + list(reduced))
@@ -317,7 +326,7 @@ class NumericModel:
         self.params = bind_parameters(system, params)
         self._code = system._cached("compiled", lambda: _Compiled(system))
         self._p = tuple(self.params.values())
-        self._k = {name: tuple(b.constants(*self._p)) for name, b in self._code.batch.items()}
+        self._k = {}  # name -> the numbers the parameters fold into, made on first use
         # the right-hand side reads the parameters as globals p0, p1, ...: binding new
         # values runs the compiled definition again, which takes microseconds
         scope = dict(_MATH_NAMES)
@@ -330,13 +339,18 @@ class NumericModel:
         return f"<NumericModel of {self.system.name}: {values}>"
 
     # -- helpers ---------------------------------------------------------------
+    def _constants(self, name):
+        if name not in self._k:
+            self._k[name] = tuple(self._code.batch[name].constants(*self._p))
+        return self._k[name]
+
     def _eval(self, name, *state):
         """One generated batch function at the given state arrays, this model's constants."""
-        return self._code.batch[name].function(*state, *self._k[name])
+        return self._code.batch[name].function(*state, *self._constants(name))
 
     def _eval_scalar(self, name, *state):
         """The same for one state given as plain floats: a list of floats back."""
-        return self._code.batch[name].scalar(*state, *self._k[name])
+        return self._code.batch[name].scalar(*state, *self._constants(name))
 
     def _states(self, **arrays):
         """Check and broadcast states to a common (samples, n); say if it was a batch."""
