@@ -236,3 +236,45 @@ def test_simulate_accepts_a_numeric_model_and_other_methods():
 def test_initial_state_is_reproduced():
     tr = rd.simulate(rd.models.pendulum(), np.array([0.3]), (0.2,), (0, 1), params=PEND)
     assert tr.q[0, 0] == 0.3 and tr.qd[0, 0] == 0.2
+
+
+def test_odeint_method_gives_the_exact_spring_solution_at_the_asked_times():
+    sm = rd.models.spring_mass()
+    for t_eval in (None, [0.5, 1.0, 2.5]):  # starting at t0, or after it
+        tr = rd.simulate(sm, [1.0], [0.0], (0, 3), params={"m": 1.0, "k": 4.0},
+                         t_eval=t_eval, method="odeint")
+        if t_eval is not None:
+            assert_allclose(tr.t, t_eval)
+        assert_allclose(tr.q[:, 0], np.cos(2 * tr.t), atol=1e-8)
+        assert_allclose(tr.qd[:, 0], -2 * np.sin(2 * tr.t), atol=1e-8)
+
+
+def test_odeint_method_matches_dop853_with_a_torque_and_with_constraints():
+    arm = rd.models.planar_arm(2)
+    p2 = {"m1": 1.0, "l1": 1.0, "r1": 0.5, "I1": 0.1, "m2": 0.7, "l2": 0.8, "r2": 0.4,
+          "I2": 0.05, "g": 9.81}
+
+    def torque(t, q, qd):
+        return [np.sin(t), -0.5 * qd[1]]
+    a = rd.simulate(arm, [0.3, -0.2], [0.0, 0.4], (0, 2), params=p2, tau=torque)
+    b = rd.simulate(arm, [0.3, -0.2], [0.0, 0.4], (0, 2), params=p2, tau=torque,
+                    method="odeint")
+    assert_allclose(b.q, a.q, atol=1e-7)
+    assert_allclose(b.tau, a.tau, atol=1e-7)
+    cp = rd.models.cartesian_pendulum()
+    p = {"m": 1.0, "l": 1.0, "g": 9.81}
+    start = [np.sin(1.0), -np.cos(1.0)]
+    c = rd.simulate(cp, start, [0.0, 0.0], (0, 2), params=p)
+    d = rd.simulate(cp, start, [0.0, 0.0], (0, 2), params=p, method="odeint")
+    assert_allclose(d.q, c.q, atol=1e-7)
+    assert_allclose(d.multipliers, c.multipliers, atol=1e-6)
+
+
+def test_odeint_failure_is_a_clear_error():
+    sm = rd.models.spring_mass()
+
+    def blowing_up(t, q, qd):  # finite at the start, then faster than any step can follow
+        return [1.0 / (1.0 - t) ** 4]
+    with pytest.raises(RuntimeError, match="the spring-mass system stopped at t = 1:"):
+        rd.simulate(sm, [0.0], [0.0], (0, 2), params={"m": 1.0, "k": 1.0}, tau=blowing_up,
+                    method="odeint")

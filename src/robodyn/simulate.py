@@ -14,7 +14,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import odeint, solve_ivp
 
 from ._validate import check_real, check_state
 from .constraints import ConstraintWarning
@@ -107,7 +107,9 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
         t_eval: sample times (increasing, inside t_span); by default 100 per
             unit of time, at least 201.
         rtol, atol, method, max_step: passed to scipy's solve_ivp; the
-            defaults are accurate (DOP853, 1e-10, 1e-12).
+            defaults are accurate (DOP853, 1e-10, 1e-12). method="odeint" takes
+            scipy's odeint instead (Fortran LSODA, stepping outside Python: a
+            few times faster where the right-hand side is cheap, as in a widget).
         baumgarte: constrained systems only: the rates (α, β) in 1/s of
             Baumgarte's stabilization η̈ + 2α η̇ + β² η = 0 (Pfaffian rows:
             ċ + 2α c = 0, c = Ψ q̇); None means DEFAULT_BAUMGARTE = (10, 10),
@@ -167,8 +169,8 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     if baumgarte is not None:
         raise ValueError(f"baumgarte applies to constrained systems only; {name} has no "
                          "constraints")
-    sol = solve_ivp(model.ode_rhs(tau_fn), (t0, t1), np.concatenate([q0, qd0]),
-                    method=method, t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
+    sol = _integrate(model.ode_rhs(tau_fn), (t0, t1), np.concatenate([q0, qd0]),
+                     t_eval=t_eval, method=method, rtol=rtol, atol=atol, max_step=max_step)
     if not sol.success:
         raise RuntimeError(f"the integration of {name} stopped at t = {sol.t[-1]:g}: "
                            f"{sol.message}")
@@ -181,6 +183,36 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     qdd = model.forward_dynamics(q, qd, applied, t=time)
     return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
+
+
+@dataclass
+class _Solution:
+    t: np.ndarray
+    y: np.ndarray
+    success: bool
+    message: str
+
+
+def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
+    """solve_ivp's answer (t, y, success, message), or the same from odeint."""
+    if method != "odeint":
+        return solve_ivp(fun, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                         max_step=max_step)
+    # odeint reports at the times it is given, starting from the initial one
+    times = t_eval if t_eval[0] == t_span[0] else np.concatenate([[t_span[0]], t_eval])
+    reached = [times[0]]
+
+    def recorded(time, y):  # odeint does not say where it gave up: the last time tried
+        reached[0] = max(reached[0], time)
+        return fun(time, y)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a failure is reported below, in words
+        y, info = odeint(recorded, y0, times, tfirst=True, rtol=rtol, atol=atol,
+                         full_output=True, hmax=0.0 if np.isinf(max_step) else max_step)
+    keep = slice(len(times) - len(t_eval), None)
+    if info["message"] != "Integration successful.":  # as solve_ivp: where it stopped, and why
+        return _Solution(np.array([reached[0]]), y0[:, None], False, info["message"])
+    return _Solution(times[keep], y[keep].T, True, info["message"])
 
 
 def _admissible_start(nc, q0, qd0, name):
@@ -232,7 +264,7 @@ def _simulate_constrained(model, q0, qd0, t_span, t_eval, tau_fn, baumgarte, opt
         return rhs(time, y)
 
     try:
-        sol = solve_ivp(guarded, t_span, np.concatenate([q0, qd0]), t_eval=t_eval, **options)
+        sol = _integrate(guarded, t_span, np.concatenate([q0, qd0]), t_eval=t_eval, **options)
     except np.linalg.LinAlgError:
         raise RuntimeError(f"the constraints of {name} became dependent near t = "
                            f"{reached[0]:g} (a singular configuration: the multipliers are "

@@ -187,9 +187,9 @@ class Explorer:
         """Simulate with the slider values; returns the Trajectory."""
         values, q0 = self._current()
         # LSODA at 1e-10 is more accurate than DOP853 at 1e-8 (q and energy) on the
-        # lecture systems and takes fewer of solve_ivp's costly Python-level steps
+        # lecture systems; odeint's LSODA steps in Fortran, not in solve_ivp's Python
         return simulate(self._model(values), q0, self.qd0, (0.0, self.t_end), tau=self.tau,
-                        method="LSODA", rtol=1e-10, atol=1e-12)
+                        method="odeint", rtol=1e-10, atol=1e-12)
 
     def figure(self):
         """The figure of the current simulation, redrawn in place (never shown by pyplot)."""
