@@ -127,3 +127,17 @@ def test_bad_model_and_reference_are_named(arm, ref):
         control.pd_gravity(arm.numeric(P2), [0.0, 1.0], KP, KD)
     with pytest.raises(ValueError, match="e0 and ed0"):
         control.error_dynamics([0, 1], KP, KD, [0.1, 0.2], [0.0])
+
+
+def test_a_diverging_state_gives_inf_torques_not_an_exception():
+    # the controller's plain-float code would raise OverflowError; the integrator must see
+    # the inf instead and stop with its own message
+    import robodyn as rd
+    from robodyn.control import computed_torque
+    p = {"m1": 1.0, "l1": 1.0, "r1": 0.5, "I1": 0.1, "m2": 1.0, "l2": 1.0, "r2": 0.5,
+         "I2": 0.1, "g": 9.81}
+    num = rd.models.planar_arm(2).numeric(p)
+    ref = rd.trajectory.quintic([0.0, 0.0], [1.0, 1.0], 1.0)
+    ct = computed_torque(num, ref, kp=100.0, kd=20.0)
+    tau = ct(0.5, np.array([0.1, 0.2]), np.array([1e160, 1e160]))
+    assert np.all(np.isinf(tau))

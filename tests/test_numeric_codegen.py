@@ -110,11 +110,10 @@ def test_inverse_dynamics_equals_plain_evaluation(n):
                                    rtol=1e-14, atol=1e-14 * scale)
 
 
-def test_sines_and_cosines_from_tangents_within_an_ulp():
+def test_sines_and_cosines_from_tangents_within_2_to_the_minus_52():
     from robodyn.numeric import _Batch
     x, y = sp.symbols("x y", real=True)
     batch = _Batch([x, y], [sp.sin(x), sp.cos(x), sp.sin(x + y), sp.cos(x - 2 * y)], [])
-    source = batch.function.__doc__ or ""
     rng = np.random.default_rng(3)
     special = np.array([0.0, 1e-300, 1e-9, np.pi / 2, -np.pi / 2, np.pi, -np.pi, 2 * np.pi,
                         3 * np.pi / 2, 1e3, -7.5e4])
@@ -126,7 +125,7 @@ def test_sines_and_cosines_from_tangents_within_an_ulp():
     assert np.all(got[0][:3] == [0.0, 1e-300, np.sin(1e-9)])  # tiny angles stay exact
     import inspect
     code = inspect.getsource(batch.function)
-    assert "tan(" in code and "sin(" not in code and "cos(" not in code, source
+    assert "tan(" in code and "sin(" not in code and "cos(" not in code, code
 
 
 def test_the_cheaper_of_the_equivalent_forms_is_used():
@@ -152,6 +151,20 @@ def test_rigid_body_torques_are_checked():
     odd = rd.LagrangianSystem([th], T, V, rigid_body_torques=[m * th.diff(rd.t, 2) + c * th])
     with pytest.raises(ValueError, match="rigid_body_torques contains"):
         odd.numeric({"m": 1.0, "k": 1.0})
+    # the spring force forgotten: cheaper, but not the same torques, so refused
+    wrong = rd.LagrangianSystem([th], T, V, rigid_body_torques=[m * th.diff(rd.t, 2)])
+    with pytest.raises(ValueError, match=r"rigid_body_torques\[0\] is not \(M q̈ \+ C q̇ \+ G\)"):
+        wrong.numeric({"m": 1.0, "k": 1.0})
+    right = rd.LagrangianSystem([th], T, V, rigid_body_torques=[k * th + m * th.diff(rd.t, 2)])
+    assert right.numeric({"m": 2.0, "k": 3.0}).inverse_dynamics([1.0], [0.0], [0.5])[0] == 4.0
+
+
+def test_batched_inverse_dynamics_is_c_ordered_like_the_other_methods():
+    arm = rd.models.planar_arm(3)
+    num = arm.numeric(random_params(arm, np.random.default_rng(2)))
+    q = np.zeros((5000, 3))
+    tau = num.inverse_dynamics(q, q, q)
+    assert tau.shape == (5000, 3) and tau.flags.c_contiguous
 
 
 @pytest.mark.parametrize("system, extra", [

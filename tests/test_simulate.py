@@ -278,3 +278,40 @@ def test_odeint_failure_is_a_clear_error():
     with pytest.raises(RuntimeError, match="the spring-mass system stopped at t = 1:"):
         rd.simulate(sm, [0.0], [0.0], (0, 2), params={"m": 1.0, "k": 1.0}, tau=blowing_up,
                     method="odeint")
+
+
+def test_odeint_never_asks_beyond_the_span_and_takes_far_apart_samples():
+    sm = rd.models.spring_mass()
+    asked = []
+
+    def tau(t, q, qd):
+        asked.append(t)
+        return [0.0]
+    rd.simulate(sm, [1.0], [0.0], (0, 1), params={"m": 1.0, "k": 1.0}, tau=tau,
+                method="odeint")
+    assert max(asked) <= 1.0
+    far = rd.simulate(rd.models.pendulum(), [1.0], [0.0], (0, 20), params=PEND,
+                      t_eval=[0.0, 20.0], method="odeint")
+    near = rd.simulate(rd.models.pendulum(), [1.0], [0.0], (0, 20), params=PEND,
+                       t_eval=[0.0, 20.0])
+    assert_allclose(far.q, near.q, atol=1e-6)
+
+
+def test_odeint_reports_a_state_that_turned_nan():
+    # within the last step before t = 0.5 (odeint interpolates back from where it stepped)
+    with pytest.raises(RuntimeError, match=r"stopped at t = 0\.[45]\d*: the state became NaN"):
+        rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 1), params={"m": 1.0, "k": 1.0},
+                    tau=lambda t, q, qd: [np.nan if t > 0.5 else 0.0], method="odeint",
+                    t_eval=np.linspace(0, 1, 201))
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"max_step": 0.0}, "max_step must be a positive number"),
+    ({"max_step": -1.0}, "max_step must be a positive number"),
+    ({"max_step": "1"}, "max_step must be a positive number"),
+    ({"method": "odient"}, "method must be one of .*'odeint'.*got 'odient'"),
+])
+def test_integrator_options_are_checked(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 1),
+                    params={"m": 1.0, "k": 1.0}, **kwargs)

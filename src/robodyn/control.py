@@ -104,11 +104,21 @@ class _Controller:
         # the model's generated functions for one state of floats, called directly: a
         # controller runs at every step of the integrator, where NumericModel's input
         # checks (and numpy's per-call overhead on single numbers) would cost most
-        self._eval = self.model._eval_scalar
+        self._scalar = self.model._eval_scalar
 
     def __repr__(self):
         return (f"<{self.kind} controller of {self.n} joints, using the model "
                 f"{self.model!r}>")
+
+    def _eval(self, name, *state):
+        """The model's function `name` at one state of floats."""
+        try:
+            return self._scalar(name, *state)
+        except (OverflowError, ZeroDivisionError):
+            # plain floats raise where numpy gives inf: let the integrator see the inf
+            # and stop with its own message
+            with np.errstate(all="ignore"):
+                return self.model._eval(name, *map(np.float64, state))
 
     def _errors(self, time, q, qd):
         q_d, qd_d, qdd_d = self.reference(time)

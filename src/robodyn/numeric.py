@@ -125,6 +125,9 @@ class _Compiled:
                 raise ValueError(f"{system.name}: rigid_body_torques contains "
                                  f"{sorted(map(str, bad))}, which are neither coordinates, "
                                  "their rates nor parameters")
+            rigid = sp.Matrix(n, n, M) * sp.Matrix(a) + sp.Matrix(n, n, C) * sp.Matrix(v) \
+                + sp.Matrix(G)
+            _check_same_torques(system.name, R, list(rigid), [*q, *v, *a, *p, time])
             taus.append([r - f for r, f in zip(R, Q, strict=True)])
             hs.append([r.xreplace(dict.fromkeys(a, 0)) - f for r, f in zip(R, Q, strict=True)])
         qv, qvt = list(q), [*q, *v, time]
@@ -134,8 +137,7 @@ class _Compiled:
                       # the whole inverse dynamics as one expression list: no (N, n, n) M
                       "tau": _cheapest([*q, *v, *a, time], taus, p)}
         # the right-hand side takes the form of h that is cheaper in the batch code too
-        chosen = self.batch["h"]
-        self.rhs_source = _rhs_source(n, M, hs[chosen.costs.index(chosen.cost)], q, v, time, p)
+        self.rhs_source = _rhs_source(n, M, hs[self.batch["h"].chosen], q, v, time, p)
         self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
 
 
@@ -177,9 +179,24 @@ class _Batch:
 def _cheapest(args, variants, params):
     """The _Batch of whichever of the equivalent expression lists costs least."""
     batches = [_Batch(args, exprs, params) for exprs in variants]
-    best = min(batches, key=lambda b: b.cost)
+    chosen = min(range(len(batches)), key=lambda k: batches[k].cost)
+    best = batches[chosen]
     best.costs = [b.cost for b in batches]  # of every variant, in order, for the record
+    best.chosen = chosen  # which variant it is
     return best
+
+
+def _check_same_torques(name, given, derived, symbols):
+    """Refuse a rigid_body_torques that is not M q̈ + C q̇ + G: compared at one random
+    point (parameters included), which two different expressions do not share."""
+    rng = np.random.default_rng(12345)
+    point = {s: sp.Float(rng.uniform(0.5, 1.5)) for s in symbols}
+    for i, (a, b) in enumerate(zip(given, derived, strict=True)):
+        x, y = complex(a.xreplace(point)), complex(b.xreplace(point))
+        if abs(x - y) > 1e-9 * (1 + abs(y)):
+            raise ValueError(f"{name}: rigid_body_torques[{i}] is not (M q̈ + C q̇ + G)[{i}]: "
+                             f"at a random state they are {x.real:.6g} and {y.real:.6g}. "
+                             "It must be the same torques in another form.")
 
 
 def _trig_cse(exprs):
@@ -187,8 +204,9 @@ def _trig_cse(exprs):
 
     numpy evaluates float64 sin and cos element by element (about 10 ns each
     here), but tan vectorized (about 3 ns). With t = tan(u/2), cos u = (1 - t²)/(1 + t²)
-    and sin u = 2t/(1 + t²), within an ulp of np.cos and np.sin (tested), one tan
-    gives both. Returns (assignments, reduced expressions) as sympy's cse does.
+    and sin u = 2t/(1 + t²): one tan gives both, within 2⁻⁵² of np.cos and np.sin
+    (tested; an absolute error, so near a zero of cos its relative error is larger).
+    Returns (assignments, reduced expressions) as sympy's cse does.
     """
     found = [f for e in exprs for f in sp.preorder_traversal(e) if isinstance(f, (sp.sin, sp.cos))]
     angles = list(dict.fromkeys(f.args[0] for f in found))
@@ -431,7 +449,7 @@ class NumericModel:
         (q, qd, qdd), batch, N = self._states(q=q, qd=qd, qdd=qdd)
         time = self._time(t, N)
         n = self.n
-        tau = np.empty((n, N))  # handed back transposed: each joint's torques contiguous
+        tau = np.empty((N, n))
         # one contiguous row per coordinate, reused block after block: numpy's loops run
         # fastest on unit strides, and the block stays in cache
         rows = np.empty((3 * n, min(N, _BLOCK)))
@@ -443,8 +461,8 @@ class NumericModel:
             at = time if np.ndim(time) == 0 else time[block]
             values = self._eval("tau", *rows[:, :width], at)
             for k, value in enumerate(values):
-                tau[k, block] = value  # a constant entry broadcasts here
-        return tau.T if batch else tau[:, 0]
+                tau[block, k] = value  # a constant entry broadcasts here
+        return tau if batch else tau[0]
 
     def forward_dynamics(self, q, qd, tau=None, t=0.0):
         """q̈ = M⁻¹ (τ + Q - C q̇ - G): the accelerations that the forces τ produce.

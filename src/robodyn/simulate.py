@@ -10,11 +10,12 @@ Example:
 
 from __future__ import annotations
 
+import numbers
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import odeint, solve_ivp
+from scipy.integrate import ODEintWarning, odeint, solve_ivp
 
 from ._validate import check_real, check_state
 from .constraints import ConstraintWarning
@@ -87,6 +88,9 @@ def _checked_tau(tau_fn, n, t0, q0, qd0):
     return wrapped
 
 
+METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "odeint")
+"""The integrators simulate takes by name: solve_ivp's, and scipy's odeint."""
+
 DEFAULT_BAUMGARTE = (10.0, 10.0)
 """Baumgarte's rates (α, β) in 1/s for constrained simulation: a constraint error decays
 like e^(-10 t), fast against the swing of a pendulum yet not stiff for the integrator."""
@@ -158,6 +162,11 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     for value, label in [(rtol, "rtol"), (atol, "atol")]:
         if check_real(value, label) <= 0:
             raise ValueError(f"{label} must be positive, got {value}")
+    if isinstance(max_step, bool) or not (isinstance(max_step, numbers.Real) and max_step > 0):
+        raise ValueError(f"max_step must be a positive number of seconds, got {max_step!r}")
+    if isinstance(method, str) and method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
+                         f"got {method!r}")
     tau_fn = _tau_function(tau, n, name)
     if tau_fn is not None:
         tau_fn = _checked_tau(tau_fn, n, t0, q0, qd0)
@@ -206,12 +215,21 @@ def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
         reached[0] = max(reached[0], time)
         return fun(time, y)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # a failure is reported below, in words
+        # odeint's own warning repeats what the message below says in words
+        warnings.filterwarnings("ignore", category=ODEintWarning)
+        # tcrit: never step (and call tau) beyond the end; mxstep: samples may lie far
+        # apart (t_eval=[0, 20]), and solve_ivp has no limit of steps between them either
         y, info = odeint(recorded, y0, times, tfirst=True, rtol=rtol, atol=atol,
-                         full_output=True, hmax=0.0 if np.isinf(max_step) else max_step)
+                         full_output=True, hmax=0.0 if np.isinf(max_step) else max_step,
+                         tcrit=[t_span[1]], mxstep=1_000_000)
     keep = slice(len(times) - len(t_eval), None)
     if info["message"] != "Integration successful.":  # as solve_ivp: where it stopped, and why
         return _Solution(np.array([reached[0]]), y0[:, None], False, info["message"])
+    finite = np.all(np.isfinite(y), axis=1)
+    if not np.all(finite):  # LSODA carries a NaN on without complaint
+        first = int(np.argmin(finite))
+        return _Solution(times[first:first + 1], y0[:, None], False,
+                         "the state became NaN or infinite")
     return _Solution(times[keep], y[keep].T, True, info["message"])
 
 
