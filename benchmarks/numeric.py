@@ -77,6 +77,21 @@ def median_time(fn, repeat=7, number=1):
     return statistics.median(times)
 
 
+def paired_times(ours, peer, repeat=7, number=1):
+    """Medians of ours() and peer() timed in turns, so that a change in the machine's
+    load during the run falls on both alike (peer None: ours alone)."""
+    if peer is None:
+        return median_time(ours, repeat, number), None
+    times = ([], [])
+    for _ in range(repeat):
+        for fn, out in zip((ours, peer), times):
+            start = time.perf_counter()
+            for _ in range(number):
+                fn()
+            out.append((time.perf_counter() - start) / number)
+    return statistics.median(times[0]), statistics.median(times[1])
+
+
 def fmt(seconds):
     for unit, scale in (("s", 1), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
         if seconds >= scale:
@@ -94,8 +109,7 @@ def inverse_dynamics(n, samples=100_000):
     num = rd.models.planar_arm(n).numeric(p)
     rng = np.random.default_rng(0)
     q, qd, qdd = rng.uniform(-2, 2, (3, samples, n))
-    ours = median_time(lambda: num.inverse_dynamics(q, qd, qdd), repeat=5 if QUICK else 9)
-    peer = None
+    loop = None
     if pin is not None:
         model, data = pinocchio_arm(n, p)
         rows = slice(0, 10_000)  # a loop over 10,000 samples, scaled to 100,000
@@ -103,7 +117,10 @@ def inverse_dynamics(n, samples=100_000):
         def loop():
             for a, b, c in zip(q[rows], qd[rows], qdd[rows]):
                 pin.rnea(model, data, a, b, c)
-        peer = median_time(loop, repeat=3 if QUICK else 5) * samples / 10_000
+    ours, peer = paired_times(lambda: num.inverse_dynamics(q, qd, qdd), loop,
+                              repeat=5 if QUICK else 9)
+    if pin is not None:
+        peer *= samples / 10_000
         tau_pin = np.array([pin.rnea(model, data, a, b, c).copy()
                             for a, b, c in zip(q[:200], qd[:200], qdd[:200])])
         assert np.allclose(tau_pin, num.inverse_dynamics(q[:200], qd[:200], qdd[:200]),
@@ -126,12 +143,15 @@ def forward_dynamics(n):
     rng = np.random.default_rng(1)
     y = rng.uniform(-1, 1, 2 * n)
     calls = 20_000 if QUICK else 100_000
-    ours = median_time(lambda: rhs(0.0, y), repeat=7, number=calls)
-    peer = None
+    aba = None
     if pin is not None:
         model, data = pinocchio_arm(n, p)
         q, v, tau = y[:n], y[n:], np.zeros(n)
-        peer = median_time(lambda: pin.aba(model, data, q, v, tau), repeat=7, number=calls)
+
+        def aba():
+            return pin.aba(model, data, q, v, tau)
+    ours, peer = paired_times(lambda: rhs(0.0, y), aba, repeat=7, number=calls)
+    if pin is not None:
         assert np.allclose(pin.aba(model, data, q, v, tau), rhs(0.0, y)[n:], rtol=1e-9)
     goal = "goal >= 1x" if n == 2 else "goal >= 0.33x"
     row(f"forward dynamics, one state, n={n}", ours, peer, goal)
@@ -150,8 +170,7 @@ def free_swing():
     # swing is a scale that does not
     potential = num.energy(traj.q, np.zeros_like(traj.qd))
     drift_range = float(np.ptp(traj.energy) / np.ptp(potential))
-    ours = median_time(lambda: rd.simulate(num, q0, qd0, (0, 10)), repeat=5)
-    peer = peer_drift = None
+    pinocchio_swing = peer_drift = None
     if pin is not None:
         model, data = pinocchio_arm(2, p)
         zero = np.zeros(2)
@@ -162,13 +181,14 @@ def free_swing():
         def pinocchio_swing():
             return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=traj.t,
                              rtol=1e-10, atol=1e-12)
-        peer = median_time(pinocchio_swing, repeat=5)
         theirs = pinocchio_swing()
         peer_drift = drift(theirs.y[:2].T, theirs.y[2:].T)
         ours_ivp = solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method="DOP853",
                              t_eval=traj.t, rtol=1e-10, atol=1e-12)
         print(f"  {'  (right-hand-side calls: robodyn / Pinocchio)':<46} "
               f"{ours_ivp.nfev:>10} {theirs.nfev:>10}")
+    ours, peer = paired_times(lambda: rd.simulate(num, q0, qd0, (0, 10)), pinocchio_swing,
+                              repeat=5)
     row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
     print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift(traj.q, traj.qd):>10.2e}"
           f" {'-' if peer_drift is None else f'{peer_drift:.2e}':>10}"

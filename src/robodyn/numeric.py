@@ -199,6 +199,19 @@ def _check_same_torques(name, given, derived, symbols):
                              "It must be the same torques in another form.")
 
 
+class _TWO_OVER(sp.Function):
+    """2/x, printed as such: sympy would print (x)**(-1.0), which numpy evaluates as a
+    general power, at twice the cost of a division."""
+
+    def _numpycode(self, printer):
+        return f"2.0/({printer.doprint(self.args[0])})"
+
+
+def _half(u):
+    """u/2 as one multiplication: sympy would spread the 1/2 over the terms of a sum."""
+    return sp.Mul(sp.Rational(1, 2), u, evaluate=False)
+
+
 def _trig_cse(exprs):
     """Common subexpressions, with each sine and cosine taken from one tangent.
 
@@ -216,14 +229,15 @@ def _trig_cse(exprs):
     program = list(program)
     trig = {}
     for j, (angle, u) in enumerate(zip(angles, reduced)):
-        tan, square, scale = sp.symbols(f"tn{j} sq{j} dn{j}", real=True)
-        program += [(tan, sp.tan(u / 2)), (square, tan ** 2), (scale, 1 / (1 + square))]
+        tan, scale = sp.symbols(f"tn{j} dn{j}", real=True)
+        # dn = 2/(1 + t²): then cos u = dn - 1 and sin u = dn t, two operations
+        program += [(tan, sp.tan(_half(u))), (scale, _TWO_OVER(1 + tan ** 2))]
         if any(isinstance(f, sp.cos) and f.args[0] == angle for f in found):
             trig[sp.cos(angle)] = sp.Symbol(f"cs{j}", real=True)
-            program.append((trig[sp.cos(angle)], (1 - square) * scale))
+            program.append((trig[sp.cos(angle)], scale - 1))
         if any(isinstance(f, sp.sin) and f.args[0] == angle for f in found):
             trig[sp.sin(angle)] = sp.Symbol(f"sn{j}", real=True)
-            program.append((trig[sp.sin(angle)], 2 * tan * scale))
+            program.append((trig[sp.sin(angle)], scale * tan))
     rest, reduced = sp.cse([e.xreplace(trig) for e in exprs], symbols=sp.numbered_symbols("x"))
     return program + list(rest), list(reduced)
 
