@@ -220,8 +220,9 @@ def widget_update():
     # where it goes, at the last slider value: figure() simulates and redraws in place
     sim = median_time(explorer.simulate, repeat=7)
     figure = median_time(explorer.figure, repeat=7)
+    redraw = figure - sim  # a difference of two medians: below a millisecond, noise
     print(f"  {'  simulate / redraw / PNG (separate medians)':<46} {fmt(sim):>10} "
-          f"{fmt(max(figure - sim, 0)):>10} {fmt(max(update - figure, 0)):>10}")
+          f"{'< 1 ms' if redraw < 1e-3 else fmt(redraw):>10} {fmt(max(update - figure, 0)):>10}")
 
 
 def import_time():
