@@ -15,10 +15,12 @@ def plain(system, params, q, qd):
     """M and h = C q̇ + G - Q by substituting numbers into the sympy expressions."""
     subs = {**dict(zip(system.velocities, qd)), **dict(zip(system.coordinates, q))}
     values = {system.parameters[k]: v for k, v in params.items()}
-    M = np.array(system.mass_matrix.xreplace(subs).xreplace(values).evalf(30), dtype=float)
-    C = np.array(system.coriolis_matrix.xreplace(subs).xreplace(values).evalf(30), dtype=float)
-    G = np.array(system.gravity_vector.xreplace(subs).xreplace(values).evalf(30), dtype=float)
-    return M, C @ np.asarray(qd) + G[:, 0]
+
+    def number(matrix):
+        return np.array(matrix.xreplace(subs).xreplace(values).evalf(30), dtype=float)
+    Q = number(system.forces)[:, 0]
+    G = number(system.gravity_vector)[:, 0]
+    return number(system.mass_matrix), number(system.coriolis_matrix) @ np.asarray(qd) + G - Q
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 6])
@@ -83,12 +85,6 @@ def test_generated_source_has_no_parameter_values_baked_in():
     assert sp.Symbol("p8").name in source  # g, read as a global
 
 
-def plain_forces(system, params, q, qd):
-    subs = {**dict(zip(system.velocities, qd)), **dict(zip(system.coordinates, q))}
-    values = {system.parameters[k]: v for k, v in params.items()}
-    return np.array(system.forces.xreplace(subs).xreplace(values).evalf(30), dtype=float)[:, 0]
-
-
 @pytest.mark.parametrize("n", [1, 2, 3, 6])
 def test_inverse_dynamics_equals_plain_evaluation(n):
     # whichever form the numeric layer picked (the closed forms or the recursion)
@@ -103,8 +99,8 @@ def test_inverse_dynamics_equals_plain_evaluation(n):
     tau = num.inverse_dynamics(q, qd, qdd)
     for i in range(len(q)):
         M, h = plain(arm, params, q[i], qd[i])
-        expected = M @ qdd[i] + h - plain_forces(arm, params, q[i], qd[i])
-        scale = np.max(np.abs(M @ qdd[i])) + np.max(np.abs(h)) + 1.0
+        expected = M @ qdd[i] + h
+        scale = np.max(np.abs(M @ qdd[i])) + 1.0  # the size of the inertial torques
         np.testing.assert_allclose(tau[i], expected, rtol=1e-12, atol=1e-13 * scale)
         np.testing.assert_allclose(num.inverse_dynamics(q[i], qd[i], qdd[i]), tau[i],
                                    rtol=1e-14, atol=1e-14 * scale)

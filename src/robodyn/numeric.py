@@ -125,10 +125,8 @@ class _Compiled:
                 raise ValueError(f"{system.name}: rigid_body_torques contains "
                                  f"{sorted(map(str, bad))}, which are neither coordinates, "
                                  "their rates nor parameters")
-            rigid = sp.Matrix(n, n, M) * sp.Matrix(a) + sp.Matrix(n, n, C) * sp.Matrix(v) \
-                + sp.Matrix(G)
-            _check_same_torques(system.name, R, list(rigid), [*q, *v, *a, *p, time])
             taus.append([r - f for r, f in zip(R, Q, strict=True)])
+            _check_same_torques(system.name, taus[1], tau, [*q, *v, *a, *p, time])
             hs.append([r.xreplace(dict.fromkeys(a, 0)) - f for r, f in zip(R, Q, strict=True)])
         qv, qvt = list(q), [*q, *v, time]
         self.batch = {"M": _Batch(qv, M, p), "C": _Batch(qvt, C, p), "G": _Batch(qv, G, p),
@@ -187,15 +185,16 @@ def _cheapest(args, variants, params):
 
 
 def _check_same_torques(name, given, derived, symbols):
-    """Refuse a rigid_body_torques that is not M q̈ + C q̇ + G: compared at one random
-    point (parameters included), which two different expressions do not share."""
+    """Refuse a rigid_body_torques that is not M q̈ + C q̇ + G (both given here less Q):
+    compared at one random point (parameters included), which two different
+    expressions do not share."""
     rng = np.random.default_rng(12345)
     point = {s: sp.Float(rng.uniform(0.5, 1.5)) for s in symbols}
     for i, (a, b) in enumerate(zip(given, derived, strict=True)):
         x, y = complex(a.xreplace(point)), complex(b.xreplace(point))
         if abs(x - y) > 1e-9 * (1 + abs(y)):
             raise ValueError(f"{name}: rigid_body_torques[{i}] is not (M q̈ + C q̇ + G)[{i}]: "
-                             f"at a random state they are {x.real:.6g} and {y.real:.6g}. "
+                             f"at a random state they differ by {(x - y).real:.6g}. "
                              "It must be the same torques in another form.")
 
 
@@ -223,6 +222,8 @@ def _trig_cse(exprs):
     """
     found = [f for e in exprs for f in sp.preorder_traversal(e) if isinstance(f, (sp.sin, sp.cos))]
     angles = list(dict.fromkeys(f.args[0] for f in found))
+    of_cos = {f.args[0] for f in found if isinstance(f, sp.cos)}
+    of_sin = {f.args[0] for f in found if isinstance(f, sp.sin)}
     # the angles first (they share sums such as q0 + q1), then their sines and cosines,
     # then everything else, in which the sines and cosines are plain symbols
     program, reduced = sp.cse(angles, symbols=sp.numbered_symbols("w"))
@@ -232,10 +233,10 @@ def _trig_cse(exprs):
         tan, scale = sp.symbols(f"tn{j} dn{j}", real=True)
         # dn = 2/(1 + t²): then cos u = dn - 1 and sin u = dn t, two operations
         program += [(tan, sp.tan(_half(u))), (scale, _TWO_OVER(1 + tan ** 2))]
-        if any(isinstance(f, sp.cos) and f.args[0] == angle for f in found):
+        if angle in of_cos:
             trig[sp.cos(angle)] = sp.Symbol(f"cs{j}", real=True)
             program.append((trig[sp.cos(angle)], scale - 1))
-        if any(isinstance(f, sp.sin) and f.args[0] == angle for f in found):
+        if angle in of_sin:
             trig[sp.sin(angle)] = sp.Symbol(f"sn{j}", real=True)
             program.append((trig[sp.sin(angle)], scale * tan))
     rest, reduced = sp.cse([e.xreplace(trig) for e in exprs], symbols=sp.numbered_symbols("x"))
