@@ -51,6 +51,14 @@ def _joint_axes(axes, n, height):
     return axes
 
 
+def _label_joint_panel(ax, j, coordinate, ylabel):
+    """Title, axis labels and grid of joint j's panel (j from 0)."""
+    ax.set_title(f"joint {j + 1} ({coordinate_label(coordinate)})")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+
+
 def _check_trajectory(traj):
     if not all(hasattr(traj, a) for a in ("t", "q", "qd", "energy", "coordinates")):
         raise TypeError(f"traj must be a Trajectory from rd.simulate, got {type(traj).__name__}")
@@ -177,10 +185,7 @@ def plot_torque_breakdown(breakdown, axes=None):
             if np.any(values != 0):
                 ax.plot(t, values, color=color, label=label)
         ax.plot(t, breakdown.total[:, j], "k--", lw=1.5, label="total $\\tau$")
-        ax.set_title(f"joint {j + 1} ({coordinate_label(breakdown.coordinates[j])})")
-        ax.set_xlabel("time t [s]")
-        ax.set_ylabel("torque [N m]")
-        ax.grid(alpha=0.3)
+        _label_joint_panel(ax, j, breakdown.coordinates[j], "torque [N m]")
     axes[0].legend(fontsize=8, loc="best")
     return axes
 
@@ -318,9 +323,6 @@ def plot_tracking_error(runs, reference, expected=None, axes=None):
             ax.plot(t_exp, e_exp[:, j], "k:", lw=2, label="$\\ddot e + K_d \\dot e + K_p e = 0$")
     for j, ax in enumerate(axes):
         ax.axhline(0.0, color="0.6", lw=0.8)
-        ax.set_title(f"joint {j + 1} ({coordinate_label(first.coordinates[j])})")
-        ax.set_xlabel("time t [s]")
-        ax.set_ylabel("error $q_d - q$ [rad]")
-        ax.grid(alpha=0.3)
+        _label_joint_panel(ax, j, first.coordinates[j], "error $q_d - q$ [rad]")
     axes[0].legend(fontsize=8, loc="best")
     return axes
