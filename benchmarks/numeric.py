@@ -66,15 +66,17 @@ def pinocchio_arm(n, p):
     return model, model.createData()
 
 
+def seconds_per_call(fn, number=1):
+    """Wall-clock seconds of one call of fn, averaged over `number` calls."""
+    start = time.perf_counter()
+    for _ in range(number):
+        fn()
+    return (time.perf_counter() - start) / number
+
+
 def median_time(fn, repeat=7, number=1):
     """Median wall-clock seconds of one call of fn (each timing averages `number` calls)."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        for _ in range(number):
-            fn()
-        times.append((time.perf_counter() - start) / number)
-    return statistics.median(times)
+    return statistics.median(seconds_per_call(fn, number) for _ in range(repeat))
 
 
 def paired_times(ours, peer, repeat=7, number=1):
@@ -82,14 +84,9 @@ def paired_times(ours, peer, repeat=7, number=1):
     load during the run falls on both alike (peer None: ours alone)."""
     if peer is None:
         return median_time(ours, repeat, number), None
-    times = ([], [])
-    for _ in range(repeat):
-        for fn, out in zip((ours, peer), times):
-            start = time.perf_counter()
-            for _ in range(number):
-                fn()
-            out.append((time.perf_counter() - start) / number)
-    return statistics.median(times[0]), statistics.median(times[1])
+    pairs = [(seconds_per_call(ours, number), seconds_per_call(peer, number))
+             for _ in range(repeat)]
+    return tuple(statistics.median(column) for column in zip(*pairs))
 
 
 def fmt(seconds):
