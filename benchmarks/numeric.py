@@ -8,8 +8,10 @@ peers, and the ratios that the speed goals are stated in:
 - inverse dynamics over 100,000 samples (n = 2 and 6): NumericModel.inverse_dynamics
   in one batched call against pinocchio.rnea called in a Python loop;
 - forward dynamics of one state (the ODE right-hand side) against pinocchio.aba;
-- a 10 s free swing of the 2R arm: rd.simulate against the same integrator
-  (DOP853, rtol 1e-10, atol 1e-12) driven by pinocchio.aba, with the energy drift;
+- a 10 s free swing of the textbook 2R arm (two uniform 1 kg, 1 m rods released at
+  rest, stretched out level): rd.simulate against the same integrator (DOP853,
+  rtol 1e-10, atol 1e-12) driven by pinocchio.aba, with the energy drift (E measured
+  from the arm hanging at rest), and the drift over a grid of wilder starts;
 - memory of the 100,000-sample batch above its input and output arrays;
 - a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
 - `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time.
@@ -154,22 +156,29 @@ def forward_dynamics(n):
     row(f"forward dynamics, one state, n={n}", ours, peer, goal)
 
 
-def free_swing():
-    p = arm_params(2)
-    num = rd.models.planar_arm(2).numeric(p)
-    q0, qd0 = [0.3, -0.8], [0.0, 0.0]
-    traj = rd.simulate(num, q0, qd0, (0, 10))
+# Two uniform rods of 1 kg and 1 m, the textbook 2R arm: its free swing from rest,
+# stretched out level, takes about as many DOP853 steps as the issue's peer run did
+TEXTBOOK_ARM = {"m1": 1.0, "l1": 1.0, "r1": 0.5, "I1": 1 / 12,
+                "m2": 1.0, "l2": 1.0, "r2": 0.5, "I2": 1 / 12, "g": 9.81}
 
-    def drift(q, qd):  # (max - min) / |E0| of robodyn's energy function along a motion
-        energy = num.energy(q, qd)
-        return float(np.ptp(energy) / abs(energy[0]))
-    # E0 depends on where V = 0 (here: at joint 1); the potential energy's range over the
-    # swing is a scale that does not
-    potential = num.energy(traj.q, np.zeros_like(traj.qd))
-    drift_range = float(np.ptp(traj.energy) / np.ptp(potential))
+
+def energy_drift(num, q, qd):
+    """(max - min) / E0 of the energy along a motion, with E measured from the arm hanging
+    at rest. Where V = 0 is a choice (robodyn's is at joint 1) and |E0| changes with it,
+    even to zero; from rest E >= 0 for every motion, as is usual for a pendulum."""
+    rest = num.energy(np.array([[-np.pi / 2] + [0.0] * (q.shape[1] - 1)]),
+                      np.zeros((1, q.shape[1])))[0]
+    energy = num.energy(q, qd) - rest
+    return float(np.ptp(energy) / energy[0])
+
+
+def free_swing():
+    num = rd.models.planar_arm(2).numeric(TEXTBOOK_ARM)
+    q0, qd0 = [0.0, 0.0], [0.0, 0.0]
+    traj = rd.simulate(num, q0, qd0, (0, 10))
     pinocchio_swing = peer_drift = None
     if pin is not None:
-        model, data = pinocchio_arm(2, p)
+        model, data = pinocchio_arm(2, TEXTBOOK_ARM)
         zero = np.zeros(2)
 
         def rhs(time, y):
@@ -179,7 +188,7 @@ def free_swing():
             return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=traj.t,
                              rtol=1e-10, atol=1e-12)
         theirs = pinocchio_swing()
-        peer_drift = drift(theirs.y[:2].T, theirs.y[2:].T)
+        peer_drift = energy_drift(num, theirs.y[:2].T, theirs.y[2:].T)
         ours_ivp = solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method="DOP853",
                              t_eval=traj.t, rtol=1e-10, atol=1e-12)
         print(f"  {'  (right-hand-side calls: robodyn / Pinocchio)':<46} "
@@ -187,13 +196,30 @@ def free_swing():
     ours, peer = paired_times(lambda: rd.simulate(num, q0, qd0, (0, 10)), pinocchio_swing,
                               repeat=5)
     row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
-    print(f"  {'  relative energy drift (max - min) / |E0|':<46} {drift(traj.q, traj.qd):>10.2e}"
-          f" {'-' if peer_drift is None else f'{peer_drift:.2e}':>10}"
-          f"{'':>8}goal <= 1e-9")
-    print(f"  {'  the same over the range of V in the swing':<46} {drift_range:>10.2e}")
-    tight = rd.simulate(num, q0, qd0, (0, 10), rtol=1e-11)
-    print(f"  {'  relative energy drift with rtol 1e-11':<46} {drift(tight.q, tight.qd):>10.2e}"
-          f"  ({fmt(median_time(lambda: rd.simulate(num, q0, qd0, (0, 10), rtol=1e-11), 3))})")
+    print(f"  {'  relative energy drift, E from rest':<46} "
+          f"{energy_drift(num, traj.q, traj.qd):>10.2e}"
+          f" {'-' if peer_drift is None else f'{peer_drift:.2e}':>10}{'':>8}goal <= 1e-9")
+    harder_swings(num)
+
+
+def harder_swings(num):
+    """The drift is the integrator's, at its tolerance: it grows with how wild the swing
+    is, whoever computes the right-hand side. Printed over a grid of starts at rest."""
+    step = 60 if QUICK else 30
+    angles = np.radians(np.arange(-180, 180, step))
+    drifts = {}
+    for first in angles:
+        for second in angles:
+            traj = rd.simulate(num, [first, second], [0.0, 0.0], (0, 10))
+            if not np.allclose([first, second], [-np.pi / 2, 0.0]):  # at rest: E0 = 0
+                drifts[first, second] = energy_drift(num, traj.q, traj.qd)
+    worst = max(drifts, key=drifts.get)
+    print(f"  {f'  over {len(drifts)} starts on a {step}° grid: median, worst':<46} "
+          f"{statistics.median(drifts.values()):>10.2e} {drifts[worst]:>10.2e}"
+          f"  (worst from {np.degrees(worst[0]):.0f}°, {np.degrees(worst[1]):.0f}°)")
+    tight = rd.simulate(num, list(worst), [0.0, 0.0], (0, 10), rtol=1e-11)
+    print(f"  {'  that worst start with rtol 1e-11':<46} "
+          f"{energy_drift(num, tight.q, tight.qd):>10.2e}")
 
 
 def widget_update():
