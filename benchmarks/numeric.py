@@ -1,23 +1,31 @@
-"""Speed of robodyn's numeric layer beside Pinocchio, and of what a student feels.
+"""Speed of robodyn's numeric layer beside its peers, and of what a student feels.
 
 Usage: python benchmarks/numeric.py [--quick]
 
-Prints medians over repeated runs, in one process, side by side with the
-peers, and the ratios that the speed goals are stated in:
+Prints medians over repeated runs, in one process, and the ratios the speed goals
+are stated in. Each peer is timed in turns with robodyn, so that a change in the
+machine's load falls on both alike; the robodyn column is the median of its own
+turns beside that peer.
 
 - inverse dynamics over 100,000 samples (n = 2 and 6): NumericModel.inverse_dynamics
-  in one batched call against pinocchio.rnea called in a Python loop;
-- forward dynamics of one state (the ODE right-hand side) against pinocchio.aba;
+  in one batched call, beside pinocchio.rnea in a Python loop, the Robotics
+  Toolbox's rne on the whole batch, and sympy.lambdify + cse of M, C, G on numpy;
+  and its memory above the input and output arrays;
+- forward dynamics of one state (the ODE right-hand side), beside pinocchio.aba,
+  lambdify + cse on the math module with q̈ solved symbolically (n = 2), and
+  lambdify on numpy with numpy.linalg.solve;
 - a 10 s free swing of the textbook 2R arm (two uniform 1 kg, 1 m rods released at
-  rest, stretched out level): rd.simulate against the same integrator (DOP853,
-  rtol 1e-10, atol 1e-12) driven by pinocchio.aba, with the energy drift (E measured
-  from the arm hanging at rest), and the drift over a grid of wilder starts;
-- memory of the 100,000-sample batch above its input and output arrays;
+  rest, stretched out level): rd.simulate beside the same integrator (DOP853,
+  rtol 1e-10, atol 1e-12) driven by each of those right-hand sides; the energy
+  drift, with E measured from the arm hanging at rest, and over a grid of wilder
+  starts;
 - a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
 - `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time.
 
-Pinocchio is optional (``pip install pin``): without it its columns are skipped
-with a message. This machine is shared: compare the ratios of one run.
+Pinocchio (``pip install pin``) and the Robotics Toolbox
+(``pip install roboticstoolbox-python``) are optional: where one is missing its
+rows say so. The peers are built in benchmarks/peers.py and checked against
+robodyn before they are timed. This machine is shared: compare the ratios of one run.
 """
 
 import statistics
@@ -32,13 +40,11 @@ from scipy.integrate import solve_ivp
 
 import robodyn as rd
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from peers import SympyBaseline, pin, pinocchio_arm, rtb, toolbox_arm  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 QUICK = "--quick" in sys.argv
-
-try:
-    import pinocchio as pin
-except ImportError:
-    pin = None
 
 
 def arm_params(n):
@@ -51,21 +57,6 @@ def arm_params(n):
               f"r{i}": float(rng.uniform(0.3, 0.6)) * length,
               f"I{i}": float(rng.uniform(0.01, 0.1))}
     return p | {"g": 9.81}
-
-
-def pinocchio_arm(n, p):
-    """The planar arm as a Pinocchio model: revolute z joints, gravity along -y."""
-    model = pin.Model()
-    parent, placement = 0, pin.SE3.Identity()
-    for i in range(1, n + 1):
-        joint = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i}")
-        inertia = np.diag([1e-6, 1e-6, p[f"I{i}"]])  # about the centre of mass
-        model.appendBodyToJoint(joint, pin.Inertia(p[f"m{i}"], np.array([p[f"r{i}"], 0, 0]),
-                                                   inertia), pin.SE3.Identity())
-        parent = joint
-        placement = pin.SE3(np.eye(3), np.array([p[f"l{i}"], 0.0, 0.0]))
-    model.gravity.linear = np.array([0.0, -p["g"], 0.0])
-    return model, model.createData()
 
 
 def seconds_per_call(fn, number=1):
@@ -103,57 +94,100 @@ def row(what, ours, peer=None, goal=""):
     print(f"  {what:<46} {fmt(ours):>10} {fmt(peer) if peer else '-':>10} {ratio}  {goal}")
 
 
+def missing(what, package):
+    print(f"  {what:<46} {'-':>10} {'-':>10}      -  not installed (pip install {package})")
+
+
 def inverse_dynamics(n, samples=100_000):
     p = arm_params(n)
-    num = rd.models.planar_arm(n).numeric(p)
+    arm = rd.models.planar_arm(n)
+    num = arm.numeric(p)
     rng = np.random.default_rng(0)
     q, qd, qdd = rng.uniform(-2, 2, (3, samples, n))
-    loop = None
-    if pin is not None:
+    reference = num.inverse_dynamics(q[:200], qd[:200], qdd[:200])
+
+    def ours():
+        return num.inverse_dynamics(q, qd, qdd)
+    repeat = 5 if QUICK else 9
+    print(f"  inverse dynamics, {samples:,} samples, n={n}")
+    if pin is None:
+        missing("  vs pinocchio.rnea in a Python loop", "pin")
+    else:
         model, data = pinocchio_arm(n, p)
         rows = slice(0, 10_000)  # a loop over 10,000 samples, scaled to 100,000
 
         def loop():
             for a, b, c in zip(q[rows], qd[rows], qdd[rows]):
                 pin.rnea(model, data, a, b, c)
-    ours, peer = paired_times(lambda: num.inverse_dynamics(q, qd, qdd), loop,
-                              repeat=5 if QUICK else 9)
-    if pin is not None:
-        peer *= samples / 10_000
-        tau_pin = np.array([pin.rnea(model, data, a, b, c).copy()
-                            for a, b, c in zip(q[:200], qd[:200], qdd[:200])])
-        assert np.allclose(tau_pin, num.inverse_dynamics(q[:200], qd[:200], qdd[:200]),
-                           rtol=1e-9, atol=1e-9), "Pinocchio's arm differs from robodyn's"
-    goal = "goal >= 10x" if n == 2 else "goal >= 5x"
-    row(f"inverse dynamics, {samples:,} samples, n={n}", ours, peer, goal)
+        tau = np.array([pin.rnea(model, data, a, b, c).copy()
+                        for a, b, c in zip(q[:200], qd[:200], qdd[:200])])
+        assert np.allclose(tau, reference, rtol=1e-9, atol=1e-9), "Pinocchio's arm differs"
+        mine, theirs = paired_times(ours, loop, repeat)
+        row("  vs pinocchio.rnea in a Python loop", mine, theirs * samples / 10_000,
+            "goal >= 10x" if n == 2 else "goal >= 5x")
+    if rtb is None:
+        missing("  vs Robotics Toolbox rne, batched", "roboticstoolbox-python")
+    else:
+        robot = toolbox_arm(n, p)
+        assert np.allclose(robot.rne(q[:200], qd[:200], qdd[:200]), reference, rtol=1e-9,
+                           atol=1e-9), "the Robotics Toolbox's arm differs"
+        row("  vs Robotics Toolbox rne, batched",
+            *paired_times(ours, lambda: robot.rne(q, qd, qdd), repeat))
+    base = SympyBaseline(arm, p)
+    assert np.allclose(base.inverse_dynamics(q[:200], qd[:200], qdd[:200]), reference,
+                       rtol=1e-12, atol=1e-12)
+    row("  vs sympy lambdify + cse, numpy, one call",
+        *paired_times(ours, lambda: base.inverse_dynamics(q, qd, qdd), repeat))
     # memory above the arrays themselves (numpy reports its allocations to tracemalloc)
     tracemalloc.start()
-    base = tracemalloc.get_traced_memory()[0]
-    tau = num.inverse_dynamics(q, qd, qdd)
-    peak = tracemalloc.get_traced_memory()[1] - base - tau.nbytes
+    start = tracemalloc.get_traced_memory()[0]
+    tau = ours()
+    peak = tracemalloc.get_traced_memory()[1] - start - tau.nbytes
     tracemalloc.stop()
     print(f"  {'  memory above input and output arrays':<46} {peak / 1e6:>7.1f} MB"
           f"{'':>19}goal <= 50 MB")
 
 
-def forward_dynamics(n):
-    p = arm_params(n)
-    rhs = rd.models.planar_arm(n).numeric(p).ode_rhs()
-    rng = np.random.default_rng(1)
-    y = rng.uniform(-1, 1, 2 * n)
-    calls = 20_000 if QUICK else 100_000
-    aba = None
+def right_hand_sides(arm, p):
+    """{name: f(t, y)} of the peers that are installed, each checked against robodyn's."""
+    n = arm.n
+    num = arm.numeric(p)
+    base = SympyBaseline(arm, p)
+    peers = {}
     if pin is not None:
         model, data = pinocchio_arm(n, p)
-        q, v, tau = y[:n], y[n:], np.zeros(n)
+        zero = np.zeros(n)
 
-        def aba():
-            return pin.aba(model, data, q, v, tau)
-    ours, peer = paired_times(lambda: rhs(0.0, y), aba, repeat=7, number=calls)
-    if pin is not None:
-        assert np.allclose(pin.aba(model, data, q, v, tau), rhs(0.0, y)[n:], rtol=1e-9)
-    goal = "goal >= 1x" if n == 2 else "goal >= 0.33x"
-    row(f"forward dynamics, one state, n={n}", ours, peer, goal)
+        def aba(time, y):
+            return np.concatenate([y[n:], pin.aba(model, data, y[:n], y[n:], zero)])
+        peers["pinocchio.aba"] = aba
+    if n <= 2:
+        peers["lambdify + cse, math, solved symbolically"] = base.symbolic_rhs()
+    peers["lambdify, numpy + numpy.linalg.solve"] = base.numpy_rhs()
+    y = np.random.default_rng(2).uniform(-1, 1, 2 * n)
+    for name, rhs in peers.items():
+        assert np.allclose(rhs(0.0, y), num.ode_rhs()(0.0, y), rtol=1e-9), f"{name} differs"
+    return peers
+
+
+def forward_dynamics(n):
+    p = arm_params(n)
+    arm = rd.models.planar_arm(n)
+    ours = arm.numeric(p).ode_rhs()
+    y = np.random.default_rng(1).uniform(-1, 1, 2 * n)
+    calls = 20_000 if QUICK else 100_000
+    print(f"  forward dynamics, one state, n={n}")
+    peers = right_hand_sides(arm, p)
+    if pin is None:
+        missing("  vs pinocchio.aba", "pin")
+    else:  # the bare call, as the goal states it: no state to split, no q̇ to join
+        model, data = pinocchio_arm(n, p)
+        q, v, tau = y[:n].copy(), y[n:].copy(), np.zeros(n)
+        peers["pinocchio.aba"] = lambda time, y: pin.aba(model, data, q, v, tau)
+    for name, rhs in peers.items():
+        goal = ("goal >= 1x" if n == 2 else "goal >= 0.33x") if name == "pinocchio.aba" else ""
+        row(f"  vs {name}", *paired_times(lambda: ours(0.0, y), lambda rhs=rhs: rhs(0.0, y),
+                                          repeat=7, number=calls), goal)
 
 
 # Two uniform rods of 1 kg and 1 m, the textbook 2R arm: its free swing from rest,
@@ -173,32 +207,32 @@ def energy_drift(num, q, qd):
 
 
 def free_swing():
-    num = rd.models.planar_arm(2).numeric(TEXTBOOK_ARM)
-    q0, qd0 = [0.0, 0.0], [0.0, 0.0]
-    traj = rd.simulate(num, q0, qd0, (0, 10))
-    pinocchio_swing = peer_drift = None
-    if pin is not None:
-        model, data = pinocchio_arm(2, TEXTBOOK_ARM)
-        zero = np.zeros(2)
+    arm = rd.models.planar_arm(2)
+    num = arm.numeric(TEXTBOOK_ARM)
+    y0 = np.zeros(4)
+    traj = rd.simulate(num, y0[:2], y0[2:], (0, 10))
 
-        def rhs(time, y):
-            return np.concatenate([y[2:], pin.aba(model, data, y[:2], y[2:], zero)])
-
-        def pinocchio_swing():
-            return solve_ivp(rhs, (0, 10), np.r_[q0, qd0], method="DOP853", t_eval=traj.t,
+    def ours():
+        return rd.simulate(num, y0[:2], y0[2:], (0, 10))
+    calls = solve_ivp(num.ode_rhs(), (0, 10), y0, method="DOP853", t_eval=traj.t,
+                      rtol=1e-10, atol=1e-12).nfev
+    print(f"  10 s free swing of the 2R arm, DOP853, {calls} right-hand-side calls")
+    if pin is None:
+        missing("  vs pinocchio.aba", "pin")
+    drifts = {}
+    for name, rhs in right_hand_sides(arm, TEXTBOOK_ARM).items():
+        def theirs(rhs=rhs):
+            return solve_ivp(rhs, (0, 10), y0, method="DOP853", t_eval=traj.t,
                              rtol=1e-10, atol=1e-12)
-        theirs = pinocchio_swing()
-        peer_drift = energy_drift(num, theirs.y[:2].T, theirs.y[2:].T)
-        ours_ivp = solve_ivp(num.ode_rhs(), (0, 10), np.r_[q0, qd0], method="DOP853",
-                             t_eval=traj.t, rtol=1e-10, atol=1e-12)
-        print(f"  {'  (right-hand-side calls: robodyn / Pinocchio)':<46} "
-              f"{ours_ivp.nfev:>10} {theirs.nfev:>10}")
-    ours, peer = paired_times(lambda: rd.simulate(num, q0, qd0, (0, 10)), pinocchio_swing,
-                              repeat=5)
-    row("10 s free swing of the 2R arm, DOP853", ours, peer, "goal >= 1x")
+        sol = theirs()
+        drifts[name] = energy_drift(num, sol.y[:2].T, sol.y[2:].T)
+        row(f"  vs {name}", *paired_times(ours, theirs, repeat=5),
+            "goal >= 1x" if name == "pinocchio.aba" else "")
+    peer = drifts.get("pinocchio.aba")
     print(f"  {'  relative energy drift, E from rest':<46} "
           f"{energy_drift(num, traj.q, traj.qd):>10.2e}"
-          f" {'-' if peer_drift is None else f'{peer_drift:.2e}':>10}{'':>8}goal <= 1e-9")
+          f" {'-' if peer is None else f'{peer:.2e}':>10}{'':>8}goal <= 1e-9"
+          f"{'' if peer is None else '  (peer: pinocchio.aba)'}")
     harder_swings(num)
 
 
@@ -276,10 +310,9 @@ def notebooks():
 
 
 if __name__ == "__main__":
-    if pin is None:
-        print("Pinocchio is not installed (pip install pin): its columns are skipped.\n")
-    else:
-        print(f"Pinocchio {pin.__version__}\n")
+    versions = [f"{name} {module.__version__}" for name, module
+                in (("Pinocchio", pin), ("Robotics Toolbox", rtb)) if module is not None]
+    print(", ".join(versions) or "No optional peer is installed: their rows say so.", "\n")
     print(f"  {'what':<46} {'robodyn':>10} {'peer':>10}  peer/robodyn")
     for n in (2, 6):
         inverse_dynamics(n)
