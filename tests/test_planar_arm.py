@@ -120,6 +120,19 @@ def test_energy_conserved_in_a_free_swing():
     assert drift[0] < 3e-8 and drift[1] < 3e-10
 
 
+def test_textbook_arm_swing_keeps_its_energy_to_1e_9_at_the_default_tolerances():
+    # the free swing of benchmarks/numeric.py (issue 7's drift goal): two uniform 1 kg, 1 m
+    # rods released level; E measured from the arm hanging at rest, V_rest = -g (m1 r1 +
+    # m2 (l1 + r2)), so that E0 = 2 g here and the figure does not depend on where V = 0
+    p = {"m1": 1.0, "l1": 1.0, "r1": 0.5, "I1": 1 / 12,
+         "m2": 1.0, "l2": 1.0, "r2": 0.5, "I2": 1 / 12, "g": 9.81}
+    tr = rd.simulate(rd.models.planar_arm(2), [0.0, 0.0], [0.0, 0.0], (0, 10), params=p)
+    energy = tr.energy + p["g"] * (p["m1"] * p["r1"] + p["m2"] * (p["l1"] + p["r2"]))
+    assert energy[0] == pytest.approx(2 * p["g"], rel=1e-15)
+    assert np.ptp(energy) / energy[0] <= 1e-9
+    assert np.ptp(tr.q[:, 1]) > 3.0  # the elbow swings far: not a gentle motion
+
+
 @pytest.mark.parametrize("bad", [0, -1, 2.0, "2", True, None])
 def test_n_must_be_a_positive_integer(bad):
     with pytest.raises(ValueError, match="n must be a positive integer"):
