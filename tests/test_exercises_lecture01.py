@@ -137,7 +137,7 @@ def test_holding_wrong_answers_fail(answer, words):
     (I + m * r ** 2) * alpha,
     I * alpha + m * r ** 2 * alpha,
     alpha * (sp.Symbol("I") + sp.Symbol("m") * sp.Symbol("r") ** 2),
-    (I + m * r ** 2) * alpha + m * g * r * sp.sin(theta),        # general, read at θ = 0
+    (I + m * r ** 2) * alpha + m * g * r * sp.sin(theta),        # right at every θ
     ARM.equations_of_motion[0],                                  # θ̈ for α, θ(t) at 0
     sp.Matrix([(I + m * r ** 2) * alpha]),
 ], ids=["factored", "expanded", "plain symbols", "any angle", "library eom", "matrix"])
@@ -157,7 +157,14 @@ def test_acceleration_listed_mistakes_fail_with_their_hint(hint, wrong):
     (I * alpha, "parallel-axis"),
     (m * r ** 2 * alpha, "own inertia"),
     ((I + m * r ** 2) * alpha + m * g * r, "no lever arm"),
-    ((I + m * r ** 2) * alpha + m * g * r * sp.cos(theta), "no lever arm"),
+    # a formula for every angle is checked at every angle, not only at θ = 0
+    ((I + m * r ** 2) * alpha + m * g * r * sp.cos(theta), "downward vertical"),
+    ((I + m * r ** 2) * alpha - m * g * r * sp.sin(theta), "T − V"),
+    ((I + m * r ** 2) * alpha + 5 * m * g * r * sp.sin(theta), "differs"),
+    ((I + m * r ** 2) * alpha * sp.cos(theta), "differs"),
+    (I * alpha * sp.cos(theta) + m * r ** 2 * alpha, "differs"),
+    (I * alpha + m * g * r * sp.sin(theta), "parallel-axis"),
+    ((I + m * r ** 2) * alpha / 2 + m * g * r * sp.sin(theta), "½"),
     ((I + m * r ** 2) * alpha + g, "depends on g"),
     ((I + m * r ** 2) * alpha / 2, "½"),
     ((I + m * r ** 2) * alpha + m * r * TH.diff(rd.t) ** 2, "angular velocity"),

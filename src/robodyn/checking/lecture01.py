@@ -7,8 +7,8 @@ mass, gravity g, angle θ from the downward vertical.
 * ``holding_torque``: the motor torque that holds the arm at rest at angle θ
   (a formula in m, g, r, θ; θ may be a plain symbol or the coordinate θ(t)).
 * ``torque_for_acceleration``: the torque that gives the angular acceleration α
-  as the arm passes θ = 0 (a formula in m, r, I, α; a general formula in θ is
-  accepted and read at θ = 0, and θ̈ may stand for α).
+  as the arm passes θ = 0 (a formula in m, r, I, α; a formula for every angle θ
+  is accepted when it is right at every θ, and θ̈ may stand for α).
 * ``forward_or_inverse``: five tasks (listed in the notebook, in the order of
   `TASKS`), each classified as "forward" or "inverse" dynamics.
 
@@ -71,13 +71,6 @@ def _names(answer):
 
 def _invalid(message, diagnosis):
     return Feedback(False, message, status="invalid", diagnosis=diagnosis)
-
-
-def _at_theta_zero(answer):
-    """Read an answer that is written for any angle at θ = 0 (θ matched by name)."""
-    if not isinstance(answer, (sp.Basic, sp.MatrixBase)):
-        return answer
-    return answer.xreplace({s: sp.S.Zero for s in answer.free_symbols if s.name == "theta"})
 
 
 # -- Exercise 1.1: the torque that holds the arm at angle θ ---------------------------
@@ -151,18 +144,36 @@ def _acceleration_mistakes():
     }
 
 
+def _general_acceleration_mistakes():
+    """The slips of 1.1 and 1.2 in an answer written for every angle θ."""
+    m, g, r, inertia, theta, alpha = _symbols()
+    inertial, gravity = _acceleration_expected(), m * g * r * sp.sin(theta)
+    return ({hint: inertial + wrong for hint, wrong in _holding_mistakes().items()}
+            | {hint: wrong + gravity for hint, wrong in _acceleration_mistakes().items()
+               if not wrong.has(g)})
+
+
 def _check_acceleration(answer):
-    _, _, _, _, _, alpha = _symbols()
-    answer = _at_theta_zero(_plain(answer, alpha=alpha))
+    m, g, r, _, theta, alpha = _symbols()
+    answer = _plain(answer, alpha=alpha)
     if _has_rates(answer):
         return _invalid("Your answer has θ̇ in it. For a single joint the torque does not "
                         "depend on the angular velocity (C = 0): write it in m, r, I and α.",
                         "unknown symbol")
+    if "theta" in _names(answer):
+        # a formula for every angle: right only if it is right at every θ, not just at 0
+        general = _acceleration_expected() + m * g * r * sp.sin(theta)
+        feedback = compare(answer, general, mistakes=_general_acceleration_mistakes(),
+                           symbols=_symbols())
+        if feedback.passed:
+            return Feedback(True, "Right, and for every angle: τ = (I + m r²) α + m g r sin θ, "
+                                  "which at θ = 0 is (I + m r²) α.")
+        return feedback
     mistakes = _acceleration_mistakes()
     if "g" in _names(answer):
         # the expected answer has no g, so compare would call g unknown: name the mistake
         for hint, wrong in mistakes.items():
-            if wrong.has(sp.Symbol("g", positive=True)) and compare(answer, wrong).passed:
+            if wrong.has(g) and compare(answer, wrong).passed:
                 return Feedback(False, f"Not yet: {hint}", diagnosis=hint)
         return Feedback(False, "Not yet: your answer depends on g, but at θ = 0 the weight "
                                "has no lever arm about the pivot, so gravity asks for no "
