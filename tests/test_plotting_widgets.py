@@ -12,7 +12,13 @@ from numpy.testing import assert_allclose
 from PIL import Image
 
 import robodyn as rd
-from robodyn.plotting import coordinate_label, plot_energy, plot_phase, plot_time_series
+from robodyn.plotting import (
+    coordinate_label,
+    coordinate_unit,
+    plot_energy,
+    plot_phase,
+    plot_time_series,
+)
 
 PEND = {"m": 1.0, "l": 1.0, "g": 9.81}
 
@@ -116,6 +122,29 @@ def test_coordinate_label():
     assert coordinate_label("theta") == r"$\theta$"
     assert coordinate_label("theta", 1) == r"$\dot{\theta}$"
     assert coordinate_label("q1", 2) == r"$\ddot{q_{1}}$"
+
+
+@pytest.mark.parametrize("name, order, unit", [
+    ("theta", 0, "rad"), ("theta2", 1, "rad/s"), ("phi", 2, "rad/s²"), ("x", 0, "m"),
+    ("y", 1, "m/s"), ("s", 2, "m/s²"), ("q1", 0, ""), ("u", 1, ""), ("xi", 0, ""),
+])
+def test_coordinate_unit_from_the_name(name, order, unit):
+    assert coordinate_unit(name, order) == unit
+
+
+def test_axes_carry_the_units_the_coordinates_share(pend_traj):
+    ax = plot_phase(pend_traj)
+    assert (ax.get_xlabel(), ax.get_ylabel()) == (r"$\theta$ [rad]", r"$\dot{\theta}$ [rad/s]")
+    assert plot_time_series(pend_traj, "qd").get_ylabel() == "velocities [rad/s]"
+    assert plot_energy(pend_traj).get_ylabel() == "energy $E = T + V$ [J]"
+    cartesian = rd.simulate(rd.models.cartesian_pendulum(), [0.6, -0.8], [0.0, 0.0], (0, 0.2),
+                            params={"m": 1.0, "l": 1.0, "g": 9.81})
+    assert plot_time_series(cartesian, "qdd").get_ylabel() == "accelerations [m/s²]"
+    # a cart (x, in m) with a pendulum (theta, in rad) has no one unit: none is claimed
+    x, theta = rd.dynamicsymbols("x theta")
+    cart = rd.LagrangianSystem([x, theta], (x.diff(rd.t) ** 2 + theta.diff(rd.t) ** 2) / 2, 0)
+    tr = rd.simulate(cart, [0.0, 0.0], [1.0, 1.0], (0, 0.1))
+    assert plot_time_series(tr).get_ylabel() == "coordinates"
 
 
 def test_plotting_rejects_bad_arguments(pend_traj, arm_traj):

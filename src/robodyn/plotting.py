@@ -18,7 +18,8 @@ import numpy as np
 import sympy as sp
 
 __all__ = ["plot_time_series", "plot_energy", "plot_phase", "plot_torque_breakdown",
-           "plot_arm", "coordinate_label", "chain_points", "arm_points", "plot_tracking_error"]
+           "plot_arm", "coordinate_label", "coordinate_unit", "chain_points", "arm_points",
+           "plot_tracking_error"]
 
 
 def coordinate_label(name, order=0):
@@ -30,6 +31,32 @@ def coordinate_label(name, order=0):
     """
     base = sp.latex(sp.Symbol(name))
     return "$" + ["{}", r"\dot{{{}}}", r"\ddot{{{}}}"][order].format(base) + "$"
+
+
+# units by the kind of coordinate its name says (theta2 is an angle, x a length); the
+# course works in SI units, so an energy is in joules
+_ANGLE_NAMES = {"theta", "phi", "varphi", "psi", "alpha", "beta", "gamma"}
+_LENGTH_NAMES = {"x", "y", "z", "s"}
+_UNITS = {"angle": ("rad", "rad/s", "rad/s²"), "length": ("m", "m/s", "m/s²")}
+
+
+def coordinate_unit(name, order=0):
+    """The SI unit of a coordinate (order 0), its rate (1) or acceleration (2), from its
+    name: '' where the name does not say (a coordinate called 'u', say).
+
+    Example:
+        >>> coordinate_unit('theta2', 1), coordinate_unit('x', 2), coordinate_unit('u')
+        ('rad/s', 'm/s²', '')
+    """
+    base = name.rstrip("0123456789_")
+    kind = "angle" if base in _ANGLE_NAMES else "length" if base in _LENGTH_NAMES else None
+    return _UNITS[kind][order] if kind else ""
+
+
+def _with_unit(label, units):
+    """'label [unit]' when every one of `units` is the same known unit, else the label."""
+    units = set(units)
+    return f"{label} [{units.pop()}]" if len(units) == 1 and "" not in units else label
 
 
 def _axes(ax):
@@ -83,6 +110,8 @@ def plot_time_series(traj, which="q", ax=None):
     for k, name in enumerate(traj.coordinates):
         ax.plot(traj.t, values[:, k], label=coordinate_label(name, orders[which]))
     ax.set_xlabel("time t [s]")
+    ax.set_ylabel(_with_unit(["coordinates", "velocities", "accelerations"][orders[which]],
+                             (coordinate_unit(n, orders[which]) for n in traj.coordinates)))
     ax.legend(loc="upper right")
     ax.grid(alpha=0.3)
     return ax
@@ -106,7 +135,7 @@ def plot_energy(traj, ax=None, relative=False):
         ax.set_ylabel(r"$(E - E_0)/|E_0|$")
     else:
         ax.plot(traj.t, E, color="C3")
-        ax.set_ylabel("energy $E = T + V$")
+        ax.set_ylabel("energy $E = T + V$ [J]")
         limits = _flat_energy_limits(E)
         if limits is not None:
             ax.set_ylim(*limits)
@@ -146,8 +175,8 @@ def plot_phase(traj, coordinate=0, ax=None):
     ax = _axes(ax)
     ax.plot(traj.q[:, k], traj.qd[:, k], color="C0")
     ax.plot(traj.q[0, k], traj.qd[0, k], "o", color="C0", label="start")
-    ax.set_xlabel(coordinate_label(names[k]))
-    ax.set_ylabel(coordinate_label(names[k], 1))
+    ax.set_xlabel(_with_unit(coordinate_label(names[k]), [coordinate_unit(names[k])]))
+    ax.set_ylabel(_with_unit(coordinate_label(names[k], 1), [coordinate_unit(names[k], 1)]))
     ax.legend(loc="upper right")
     ax.grid(alpha=0.3)
     return ax
