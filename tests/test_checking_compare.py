@@ -384,3 +384,47 @@ def test_every_registered_exercise_behaves(exercise):
         fb = exercise.check(wrong)
         assert not fb.passed and hint in fb.message, (hint, fb.message)
         assert_no_leak(fb.message, exercise.expected())
+
+
+# -- constant multiples, numbers, τ = ... (the student review) --------------------------------
+def test_a_constant_multiple_of_an_equation_passes_only_where_the_equation_is_asked():
+    divided = th.diff(t, 2) + g / l * sp.sin(th)                  # PEND_EOM / (m l²)
+    fb = passes(divided, PEND_EOM, up_to_sign=True, up_to_factor=True)
+    assert "divided by l**2*m" in fb.message
+    fb = fails(divided, PEND_EOM, up_to_sign=True)
+    assert fb.diagnosis == "constant factor" and "you divided by l**2*m" in fb.message
+    # a factor that depends on the coordinates, or on one term only, is no constant multiple
+    fails(PEND_EOM * th, PEND_EOM, up_to_factor=True)
+    fails(th.diff(t, 2) + 2 * g / l * sp.sin(th), PEND_EOM, up_to_factor=True)
+    fails(PEND_EOM / m + sp.Float(1e-6) * g, PEND_EOM, up_to_factor=True)
+
+
+def test_a_column_of_equations_may_flip_each_row_on_its_own():
+    one = sp.Matrix([G_VEC[0], -G_VEC[1]])
+    assert "row 2" in passes(one, G_VEC, up_to_sign=True).message
+    fails(one, G_VEC)
+
+
+def test_a_lone_unknown_symbol_on_one_side_of_an_equation_is_read_as_the_answer():
+    tau = sp.Symbol("tau")
+    passes(sp.Eq(PEND_EOM, tau), PEND_EOM)
+    passes(sp.Eq(tau, PEND_EOM), PEND_EOM)
+    passes([sp.Eq(sp.Symbol("tau1"), G_VEC[0]), sp.Eq(G_VEC[1], sp.Symbol("tau2"))], G_VEC)
+    fb = fails(sp.Eq(tau, 2 * PEND_EOM), PEND_EOM)
+    assert "twice" in fb.message
+    # a known symbol is not read away: m = ... is an ordinary equation
+    fails(sp.Eq(m, PEND_EOM), PEND_EOM)
+
+
+def test_numbers_get_messages_about_numbers():
+    right = 10.619636513906679
+    fb = fails(10.62, right, rtol=1e-6)
+    assert fb.diagnosis == "rounded" and "close (0.0034 % off) but not exact" in fb.message
+    fb = fails(5.0, right, rtol=1e-6)
+    assert "symbols" not in fb.message and "not the right number" in fb.message
+    fb = fails(m * g, right)
+    assert fb.status == "invalid" and "wants a number: put in the given values" in fb.message
+    fb = fails(9.81, PEND_EOM, symbols=[m, g, l])
+    assert fb.diagnosis == "number for a formula"
+    assert "your answer is a number; the exercise asks for a formula in g, l, m and theta(t)" \
+        in fb.message

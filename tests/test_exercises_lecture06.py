@@ -145,7 +145,8 @@ def test_holding_motor_torque_accepts_right_answers():
     (9.81 * 2.0 * 0.25 / 100, "link 2's weight is missing"),
     (9.81 * (2.0 * 0.25 + 1.5 * 0.2) / 100, "at l1 + r2 from joint 1"),
     (9.81 * (2.0 * 0.5 + 1.5 * 0.7) / 100, "at its centre of mass"),
-    (0.16, "differs from the right answer"),
+    (0.1521, "close (0.03 % off) but not exact"),             # rounded
+    (0.16, "not the right number"),
 ])
 def test_holding_motor_torque_rejects_mistakes_with_their_hint(factor_or_value, fragment):
     tau = held_torque()

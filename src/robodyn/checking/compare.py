@@ -141,14 +141,38 @@ def _matrix(value):
         return sp.Matrix(value)
 
 
-def _as_sympy(value, what):
-    """Turn an answer into a sympy Matrix or scalar; return (object, None) or (None, message)."""
-    if isinstance(value, sp.Equality):
-        return _as_sympy(value.lhs - value.rhs, what)
-    if isinstance(value, bool):
-        return None, f"{what} is True/False, but a formula or a number is expected."
+def _read_eq(value, known):
+    """An equation a = b as a - b; but τ = expr (or expr = F), with τ a lone symbol the
+    exercise does not know (`known`: the names it does), is the answer expr itself."""
+    if not isinstance(value, sp.Equality):
+        return value
+    lone = [isinstance(side, sp.Symbol) and known is not None and side.name not in known
+            for side in value.args]
+    if lone[0] != lone[1]:
+        return value.rhs if lone[0] else value.lhs
+    return value.lhs - value.rhs
+
+
+def _read_eqs(value, known):
+    """`_read_eq` on a single answer and on each entry of a list, array or Matrix."""
     if isinstance(value, np.ndarray):
         value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_read_eqs(v, known) for v in value]
+    if isinstance(value, sp.MatrixBase):
+        return [[_read_eq(value[i, j], known) for j in range(value.cols)]
+                for i in range(value.rows)]
+    return _read_eq(value, known)
+
+
+def _as_sympy(value, what, known=None):
+    """Turn an answer into a sympy Matrix or scalar; return (object, None) or (None, message).
+
+    `known`: the names of the exercise's symbols, for reading τ = expr (see `_read_eq`)."""
+    if isinstance(value, (np.ndarray, list, tuple, sp.MatrixBase, sp.Equality)):
+        value = _read_eqs(value, known)
+    if isinstance(value, bool):
+        return None, f"{what} is True/False, but a formula or a number is expected."
     if isinstance(value, (list, tuple)):
         if _has_text(value):  # sympy would parse the strings: text is not a formula
             return None, (f"{what} holds a string (text in quotes). Write each entry as a "
@@ -161,7 +185,8 @@ def _as_sympy(value, what):
         value = _matrix(value)
         for entry in value:
             if not isinstance(entry, sp.Expr):
-                return None, f"{what} has an entry that is not a formula: {entry!r}."
+                return None, (f"{what} has an entry that is not a formula (a "
+                              f"{type(entry).__name__}).")
         return value, None
     try:
         value = sp.sympify(value, strict=True)
@@ -315,22 +340,38 @@ def _numeric_slow(roots, env, n, deadline):
 
 
 class _Points:
-    """Random admissible points and the evaluation of expressions there."""
+    """Random admissible points and the evaluation of expressions there.
 
-    def __init__(self, symbols, funcs, n, seed, deadline):
+    The points come in twins: point k + half has the parameters of point k, and other
+    values of the coordinates (functions of time, their rates, time, and the symbols that
+    take either sign, as θ written as a plain symbol). So a factor that is the same at the
+    twins is free of the coordinates: a constant, in the sense of an equation of motion.
+    """
+
+    def __init__(self, symbols, funcs, n, seed, deadline, times=()):
         rng = random.Random(seed)
-        self.n, self.deadline = n, deadline
+        self.half, self.n, self.deadline = n, 2 * n, deadline
         self.env = {}
+        self.coordinates = set(funcs) | set(times)
         for s in sorted(symbols, key=str):
-            self.env[s] = self.draw(s, rng)
+            values = self.draw(s, rng)
+            if self._signed(s) or s in times:
+                self.coordinates.add(s)
+            else:
+                values[n:] = values[:n]
+            self.env[s] = values
         for f in sorted(funcs, key=str):
             self.env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
-                                    for _ in range(n)], dtype=complex)
+                                    for _ in range(self.n)], dtype=complex)
         self.rng = rng
+
+    @staticmethod
+    def _signed(s):
+        return not (s.is_positive or s.is_nonnegative or s.is_real is None)
 
     def draw(self, s, rng=None):
         rng = rng or self.rng
-        if s.is_positive or s.is_nonnegative or s.is_real is None:
+        if not self._signed(s):
             values = [rng.uniform(0.6, 2.2) for _ in range(self.n)]
         else:
             values = [rng.choice([-1, 1]) * rng.uniform(0.3, 2.0) for _ in range(self.n)]
@@ -566,7 +607,7 @@ def _entry_details(a_vals, e_vals, shape, rtol):
 # -- compare -------------------------------------------------------------------------------------
 
 def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, samples=8, seed=0,
-            what="your answer", symbols=None):
+            what="your answer", symbols=None, up_to_factor=False, others=None):
     """Check `answer` against `expected` by evaluation at random admissible points.
 
     Args:
@@ -576,14 +617,21 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
         mistakes: optional dict hint -> wrong expression: if the answer equals
             one of these wrong expressions, the hint is the message.
         up_to_sign: accept -expected too (an equation of motion written with
-            its sides swapped).
+            its sides swapped); for a column, each row is an equation of its own.
+        up_to_factor: the answer is an equation (= 0): accept any nonzero constant
+            multiple of it (constant: free of the coordinates, their rates and time;
+            it may hold parameters), per row for a column. Without it, such a multiple
+            is rejected with a message that names the factor ("you divided by m").
         rtol: relative tolerance of the numeric comparison.
         samples: number of random points.
         seed: the random points are fixed by it, so feedback is reproducible.
         what: how the answer is called in messages.
-        symbols: the symbols the exercise knows (Symbols or names) besides those of
-            `expected` and `mistakes`; an answer may use them (and then is compared
-            as usual); any other symbol that changes the value is reported as unknown.
+        symbols: the exercise's own symbols (Symbols, names or functions of time)
+            besides those of `expected`; an answer may use them, and they are the
+            ones listed when an answer uses a symbol that is unknown.
+        others: symbols an answer may use too without their being listed (those the
+            notebook defines for other exercises); the symbols of `mistakes` count
+            among them. Any other symbol that changes the value is reported as unknown.
 
     Returns:
         a Feedback; never raises.
@@ -597,7 +645,7 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
     """
     try:
         return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, str(what),
-                        symbols)
+                        symbols, up_to_factor, others)
     except _TooSlow:
         cap = str(what)[:1].upper() + str(what)[1:]
         return _fail(f"{cap} takes too long to evaluate (it uses functions that only sympy's "
@@ -671,7 +719,85 @@ def _names(symbols, funcs):
     return shown[0] if len(shown) == 1 else ", ".join(shown[:-1]) + " and " + shown[-1]
 
 
-def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, symbols):
+def _split_known(items):
+    """Symbols and functions of time out of a list of Symbols, names and q(t)."""
+    symbols, funcs = set(), set()
+    for s in items or ():
+        if isinstance(s, AppliedUndef):
+            funcs.add(s)
+        elif isinstance(s, sp.Symbol):
+            symbols.add(s)
+        elif isinstance(s, str):
+            symbols.add(sp.Symbol(s))
+    return symbols, funcs
+
+
+def _factors(a_vals, values, groups, half):
+    """Per group of entries (one equation each): the factor f with a = f values at each
+    point, as an array (points, groups); None unless every group has one, nonzero,
+    finite and the same at the twin points (so free of the coordinates)."""
+    out = np.empty((a_vals.shape[0], len(groups)), dtype=complex)
+    rows = np.arange(a_vals.shape[0])
+    for g, idx in enumerate(groups):
+        v, a = values[:, idx], a_vals[:, idx]
+        pick = np.argmax(np.abs(v), axis=1)
+        denominator = v[rows, pick]
+        if not np.all(np.abs(denominator) > 0):
+            return None
+        f = a[rows, pick] / denominator
+        if not (np.all(np.isfinite(f)) and np.all(np.abs(f) > 1e-9)):
+            return None
+        if not _close(a, f[:, None] * v, 1e-9) or not np.allclose(
+                f[:half], f[half:], rtol=1e-9, atol=0):
+            return None
+        out[:, g] = f
+    return out
+
+
+def _factor_text(f, points, parameters):
+    """The factor f (values at the points) as a formula in the parameters: a number times
+    a product of at most two of their powers (±1, ±2); None when it is no such thing."""
+    half = points.half
+    if not np.all(np.abs(f[:half].imag) < 1e-9 * np.abs(f[:half])):
+        return None
+    f = f[:half].real
+    sign = 1 if f[0] > 0 else -1
+    if not np.all(np.sign(f) == sign):
+        return None
+    logs = np.log(np.abs(f))
+    params = sorted(parameters, key=str)
+    plogs = [np.log(np.abs(points.env[p][:half].real)) for p in params]
+    powers = (-2, -1, 1, 2)
+    combos = [()] + [((i, n),) for i in range(len(params)) for n in powers] + [
+        ((i, n), (j, q)) for i in range(len(params)) for j in range(i + 1, len(params))
+        for n in powers for q in powers]
+    for combo in combos:
+        rest = logs - sum((n * plogs[i] for i, n in combo), np.zeros(half))
+        if np.ptp(rest) > 1e-7:
+            continue
+        number = sp.Rational(float(np.exp(np.mean(rest)))).limit_denominator(12)
+        if abs(float(number) - float(np.exp(np.mean(rest)))) > 1e-7 * float(number):
+            continue
+        return sign * number * sp.Mul(*[params[i] ** n for i, n in combo])
+    return None
+
+
+def _factor_words(factor):
+    """'you divided by m', 'you multiplied by m', 'it is the right one times k/m'."""
+    if factor is None:
+        return "your answer is the right one times a constant factor"
+    sign = ", and flipped its sign" if factor.could_extract_minus_sign() else ""
+    size = -factor if sign else factor
+    num, den = sp.fraction(size)
+    if num == 1 and den != 1:
+        return f"you divided by {den}{sign}"
+    if den == 1 and not size.is_Number:
+        return f"you multiplied by {num}{sign}"
+    return f"your answer is the right one times {factor}"
+
+
+def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, symbols,
+             up_to_factor=False, others=None):
     deadline = time.perf_counter() + TIME_BUDGET
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
         raise TypeError(f"samples must be a positive integer, got {samples!r}")
@@ -679,16 +805,36 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     early = _not_an_answer(answer, Cap)
     if early is not None:
         return early
-    ans, problem = _as_sympy(answer, Cap)
+    exp, problem = _as_sympy(expected, "the expected answer")
+    if problem:
+        raise ValueError(problem)
+    exp_symbols, exp_funcs = _unknowns(exp)
+    wrong = {}  # the listed mistakes, whose symbols an answer may use too
+    for hint, expr in (mistakes or {}).items():
+        w, problem = _as_sympy(expr, "a listed mistake")
+        if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
+            w = sp.Matrix([[w]])
+        if problem is None and _shape(w) == _shape(exp):
+            wrong[hint] = w
+    own_symbols, own_funcs = _split_known(symbols)
+    other_symbols, other_funcs = _split_known(others)
+    known = own_symbols | other_symbols
+    other = set().union(*(_unknowns(w)[0] for w in wrong.values())) | known
+    mistake_funcs = set().union(*(_unknowns(w)[1] for w in wrong.values()))
+    mistake_funcs |= own_funcs | other_funcs
+    by_name = {s.name: s for s in other}
+    by_name.update({s.name: s for s in exp_symbols})
+    funcs_by_name = {(str(f.func), f.args): f for f in exp_funcs | mistake_funcs
+                     if isinstance(f, AppliedUndef)}
+    names = set(by_name) | {str(f.func) for f in funcs_by_name.values()}
+
+    ans, problem = _as_sympy(answer, Cap, known=names)
     if problem:
         return _fail(problem, status="invalid")
     if _count_nodes(ans, MAX_NODES) > MAX_NODES:
         return _fail(f"{Cap} is very large (more than {MAX_NODES} operations). Simplify it "
                      "(or write it out by hand) before checking.", status="invalid",
                      diagnosis="too large")
-    exp, problem = _as_sympy(expected, "the expected answer")
-    if problem:
-        raise ValueError(problem)
     # a 1x1 matrix and a scalar are the same answer
     if _shape(ans) == (1, 1) and _shape(exp) == ():
         ans = ans[0]
@@ -702,24 +848,10 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
         return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
                      f"{_describe_shape(_shape(exp))} is expected.", diagnosis="wrong shape")
 
-    exp_symbols, exp_funcs = _unknowns(exp)
-    wrong = {}  # the listed mistakes, whose symbols an answer may use too
-    for hint, expr in (mistakes or {}).items():
-        w, problem = _as_sympy(expr, "a listed mistake")
-        if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
-            w = sp.Matrix([[w]])
-        if problem is None and _shape(w) == _shape(exp):
-            wrong[hint] = w
-    known = {s if isinstance(s, sp.Symbol) else sp.Symbol(str(s)) for s in (symbols or ())}
-    other = set().union(*(_unknowns(w)[0] for w in wrong.values())) | known
-    mistake_funcs = set().union(*(_unknowns(w)[1] for w in wrong.values()))
-    by_name = {s.name: s for s in other}
-    by_name.update({s.name: s for s in exp_symbols})
-    funcs_by_name = {(str(f.func), f.args): f for f in exp_funcs | mistake_funcs
-                     if isinstance(f, AppliedUndef)}
     ans = _normalize(ans, by_name, funcs_by_name)
     if ans == exp:  # exact and free: nothing to evaluate
         return Feedback(True, "Correct.")
+    numeric = not (exp_symbols or exp_funcs)  # the exercise asks for a number
     ans_symbols, ans_funcs = _unknowns(ans)
     allowed = {by_name[n] for n in by_name}
     strangers = ans_symbols - allowed
@@ -728,7 +860,12 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
                      if (f.expr if isinstance(f, sp.Derivative) else f) not in known_funcs}
     for w in wrong.values():
         exp_funcs = exp_funcs | _unknowns(w)[1]
-    points = _Points(allowed | ans_symbols, exp_funcs | ans_funcs, samples, seed, deadline)
+    times = {a for f in exp_funcs | ans_funcs | known_funcs if isinstance(f, AppliedUndef)
+             for a in f.args if isinstance(a, sp.Symbol)}
+    points = _Points(allowed | ans_symbols, exp_funcs | ans_funcs, samples, seed, deadline,
+                     times)
+    listed = _names(exp_symbols | own_symbols, {f for f in _unknowns(exp)[1] | own_funcs
+                                                if isinstance(f, AppliedUndef)})
 
     a_vals = points.values(ans)
     if strangers or strange_funcs:
@@ -739,13 +876,15 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
             env[s] = points.draw(s, rng)
         for f in strange_funcs:
             env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
-                               for _ in range(samples)], dtype=complex)
+                               for _ in range(points.n)], dtype=complex)
         if not (np.all(np.isfinite(a_vals)) and _close(points.values(ans, env), a_vals, 1e-9)):
-            names = sorted({s.name for s in strangers} | {
+            unknown = sorted({s.name for s in strangers} | {
                 str(f.expr if isinstance(f, sp.Derivative) else f) for f in strange_funcs})
-            listed = _names(exp_symbols | known | set(by_name.values()),
-                            exp_funcs | mistake_funcs)
-            return _fail(f"{Cap} uses {', '.join(names)}, which this exercise does not know. "
+            if numeric:
+                return _fail(f"{Cap} uses {', '.join(unknown)}: this exercise wants a number: "
+                             "put in the given values.", status="invalid",
+                             diagnosis="unknown symbol")
+            return _fail(f"{Cap} uses {', '.join(unknown)}, which this exercise does not know. "
                          f"The exercise's symbols are {listed}.",
                          status="invalid", diagnosis="unknown symbol")
     e_vals = points.values(exp)
@@ -754,33 +893,67 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
                      "(a division by zero?).", diagnosis="not finite")
     if _close(a_vals, e_vals, rtol):
         return Feedback(True, "Correct.")
-    if up_to_sign and _close(a_vals, -e_vals, rtol):
-        return Feedback(True, "Correct (written with the opposite overall sign, which is the "
-                              "same equation).")
     parts = a_vals.shape[1]
-    right = int(np.sum(_entry_close(a_vals, e_vals, rtol))) if parts > 1 else 0
-    if up_to_sign and parts > 1:
-        right = max(right, int(np.sum(_entry_close(a_vals, -e_vals, rtol))))
+    column = _shape(exp) != () and exp.cols == 1 and exp.rows > 1
+    # the equations of the answer: each row of a column is one; else the whole answer is
+    groups = [[k] for k in range(parts)] if column else [list(range(parts))]
+    moving = any(c in points.coordinates for c in exp_symbols | _unknowns(exp)[1])
+
+    def scaled(values):
+        """Whether the answer is `values` times an accepted factor, equation by equation."""
+        if up_to_factor and moving and _factors(a_vals, values, groups, points.half) is not None:
+            return True
+        return up_to_sign and all(_close(a_vals[:, g], values[:, g], rtol) or _close(
+            a_vals[:, g], -values[:, g], rtol) for g in groups)
+
+    def matches(values):
+        return _close(a_vals, values, rtol) or scaled(values)
+
+    parameters = {s for s in exp_symbols | known if s not in points.coordinates
+                  and s in points.env}  # what a constant factor may hold
+    if scaled(e_vals):
+        flipped = [not _close(a_vals[:, g], e_vals[:, g], rtol) for g in groups]
+        if all(_close(a_vals[:, g], -e_vals[:, g], rtol) for g, f in zip(groups, flipped) if f):
+            if len(groups) == 1 or all(flipped):
+                return Feedback(True, "Correct (written with the opposite overall sign, which "
+                                      "is the same equation).")
+            rows = ", ".join(str(k + 1) for k, f in enumerate(flipped) if f)
+            return Feedback(True, f"Correct (row {rows} written with the opposite sign, which "
+                                  "is the same equation).")
+        f = _factors(a_vals, e_vals, [list(range(parts))], points.half)
+        factor = _factor_text(f[:, 0], points, parameters) if f is not None else None
+        words = _factor_words(factor).replace("you ", "") if factor is not None else \
+            "times a constant factor"
+        return Feedback(True, f"Correct ({words}: a constant factor, free of the coordinates "
+                              "and their rates, gives the same equation).")
+    ok = _entry_close(a_vals, e_vals, rtol)
+    if up_to_sign:
+        ok = ok | _entry_close(a_vals, -e_vals, rtol) if column else max(
+            ok, _entry_close(a_vals, -e_vals, rtol), key=np.sum)
+    right = int(np.sum(ok)) if parts > 1 else 0
     score_text = f" Score: {right}/{parts}." if parts > 1 else ""
 
     def fail(message, diagnosis):
         return Feedback(False, message + score_text, status="incorrect",
                         score=right / parts if parts > 1 else 0.0, diagnosis=diagnosis)
 
-    def matches(values):
-        return _close(a_vals, values, rtol) or (up_to_sign and _close(a_vals, -values, rtol))
-
     for hint, w in wrong.items():  # the exercise's own words, as they are
         if matches(points.values(w)):
             return Feedback(False, f"Not yet: {hint}", status="incorrect",
                             score=right / parts if parts > 1 else 0.0, diagnosis=hint)
+    if not numeric and not (ans_symbols or ans_funcs):
+        return fail(f"Not yet: {what} is a number{'s only' if parts > 1 else ''}; the "
+                    f"exercise asks for a formula in {listed}.", "number for a formula")
     nonzero = np.max(np.abs(e_vals)) > 0
     if nonzero and _close(a_vals, -e_vals, rtol):
         return fail("Not yet: the sign of your whole answer is flipped.", "sign")
     for factor, words in [(2, "twice"), (0.5, "half")]:
         if nonzero and matches(factor * e_vals):
-            return fail(f"Not yet: {what} is {words} the right value everywhere (a missing or "
+            where = "" if numeric else " everywhere"
+            return fail(f"Not yet: {what} is {words} the right value{where} (a missing or "
                         "extra factor ½?).", "factor 2")
+    if numeric:
+        return _number_fail(a_vals, e_vals, wrong, points, what, fail)
     if _shape(exp) not in ((), (1, 1)) and exp.rows == exp.cols and matches(
             points.values(exp.T)):
         return fail("Not yet: your matrix is the transpose of the right one (rows and "
@@ -800,6 +973,14 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
             # a generic diagnosis is inferred, not listed: it says so
             return fail(f"Not yet: {what} differs from the right answer; it looks as if "
                         f"{message}", diagnosis)
+    whole = _factors(a_vals, e_vals, [list(range(parts))], points.half) if moving else None
+    if whole is not None:
+        factor = _factor_text(whole[:, 0], points, parameters)
+        if factor is not None and up_to_sign and factor.could_extract_minus_sign():
+            factor = -factor  # the sign is free here: only the size is the slip
+        if factor is not None:  # a factor like 1.001 is a near miss, not a slip to name
+            return fail(f"Not yet: {_factor_words(factor)}: the exercise asks for the "
+                        "expression itself, not a multiple of it.", "constant factor")
     if parts > 1:
         flip = up_to_sign and np.sum(_entry_close(a_vals, -e_vals, rtol)) > np.sum(
             _entry_close(a_vals, e_vals, rtol))
@@ -809,3 +990,28 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
                     f"{'; '.join(details[:6])}.", "entries")
     return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
                 "symbols.", None)
+
+
+ROUNDED = 0.01
+"""A number within this relative difference of a value is read as that value, rounded."""
+
+
+def _number_fail(a_vals, e_vals, wrong, points, what, fail):
+    """The feedback for a wrong number: rounded (close but not exact), or plainly off."""
+    def off(values):
+        scale = np.max(np.abs(values))
+        return np.max(np.abs(a_vals - values)) / scale if scale > 0 else np.inf
+
+    rounded = ("but not exact: use the value Python computes, unrounded (do not type in a "
+               "rounded number).")
+    difference = off(e_vals)
+    if difference < ROUNDED:
+        return fail(f"Not yet: close ({100 * difference:.2g} % off) {rounded}", "rounded")
+    for hint, w in wrong.items():
+        if off(points.values(w)) < ROUNDED:
+            return fail(f"Not yet: {hint} (Your number is also rounded: use the value Python "
+                        "computes.)", hint)
+    if off(-e_vals) < ROUNDED:
+        return fail("Not yet: the sign of your number is flipped, and it is rounded: use the "
+                    "value Python computes.", "sign")
+    return fail(f"Not yet: {what} is not the right number.", None)

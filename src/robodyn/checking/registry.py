@@ -19,7 +19,7 @@ from types import SimpleNamespace
 
 from .compare import Feedback, compare
 
-__all__ = ["Exercise", "exercises", "register", "all_exercises"]
+__all__ = ["Exercise", "exercises", "register", "all_exercises", "own_symbols"]
 
 _REGISTRY: dict[str, dict[str, Exercise]] = {}
 _LECTURE_MODULES = {"01": "lecture01", "02": "lecture02", "03": "lecture03", "04": "lecture04",
@@ -40,12 +40,18 @@ class Exercise:
         hint_text: a nudge that does not give the answer away.
         solution_text: the worked solution (for the instructor's copy).
         up_to_sign: accept the answer with the opposite overall sign.
+        up_to_factor: the answer is an equation (= 0): accept any nonzero constant
+            multiple of it (see `compare`); leave it off where the exercise asks for a
+            particular expression (a torque, d/dt ∂L/∂q̇ − ∂L/∂q).
         check_fn: a custom check(answer) -> Feedback, for answers that are not
             formulas (numbers with a tolerance, functions); replaces compare.
         symbols: a function returning the symbols the notebook defines for the
             exercise (an answer may use them; any other symbol that changes the
             value is reported as unknown, and these are named in that message).
             By default, the symbols of the expected answer and of the mistakes.
+        other_symbols: a function returning the symbols the notebook defines for its
+            other exercises: an answer may use them (it is then an ordinary wrong
+            answer), but they are not listed as this exercise's.
 
     Example:
         >>> import sympy as sp
@@ -67,6 +73,8 @@ class Exercise:
     rtol: float = 1e-8
     check_fn: object = field(default=None, repr=False)
     symbols: object = field(default=None, repr=False)
+    up_to_factor: bool = False
+    other_symbols: object = field(default=None, repr=False)
 
     def check(self, answer) -> Feedback:
         """Check an answer; never raises. Shows as a pass or fail in the notebook."""
@@ -75,8 +83,10 @@ class Exercise:
                 return self.check_fn(answer)
             wrong = self.mistakes() if self.mistakes else None
             known = self.symbols() if self.symbols else None
+            others = self.other_symbols() if self.other_symbols else None
             return compare(answer, self.expected(), mistakes=wrong, up_to_sign=self.up_to_sign,
-                           rtol=self.rtol, symbols=known)
+                           rtol=self.rtol, symbols=known, up_to_factor=self.up_to_factor,
+                           others=others)
         except Exception as exc:  # a defect of ours must not look like the student's
             return Feedback(False, f"The checker could not check this answer "
                                    f"({type(exc).__name__}); please tell the instructor.",
@@ -89,6 +99,15 @@ class Exercise:
     def solution(self) -> str:
         """The worked solution (instructor's copy)."""
         return self.solution_text
+
+
+def own_symbols(notebook_symbols, names):
+    """``symbols=`` and ``other_symbols=`` for an exercise: of the symbols a notebook
+    defines (a function returning them), those named in `names` ("m k") are the
+    exercise's own, and the rest belong to its other exercises."""
+    mine = set(names.split())
+    return {"symbols": lambda: [s for s in notebook_symbols() if str(s) in mine],
+            "other_symbols": lambda: [s for s in notebook_symbols() if str(s) not in mine]}
 
 
 def register(exercise: Exercise) -> Exercise:
