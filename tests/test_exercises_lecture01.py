@@ -317,3 +317,21 @@ def test_an_end_effector_force_reaches_the_joint_as_j_transpose_f():
     assert sp.simplify(gap) == 0
     assert sp.simplify(with_force.equations_of_motion[0] - ARM.equations_of_motion[0]
                        + (J.T * F)[0]) == 0
+
+
+# -- the student review: τ = ..., numbers, own symbols, arrays ----------------------------------
+
+def test_review_holding_torque_forms_and_messages():
+    assert ex.holding_torque.check(sp.Eq(sp.Symbol("tau"), m * g * r * sp.sin(theta))).passed
+    fb = ex.holding_torque.check(4.4145)
+    assert "your answer is a number; the exercise asks for a formula in g, m, r and theta" \
+        in fb.message
+    fb = ex.holding_torque.check(g * r * sp.sin(theta))
+    assert not fb.passed and "you divided by m" in fb.message
+    fb = ex.holding_torque.check(m * g * r * sp.sin(theta) + sp.Symbol("zeta"))
+    assert "are g, m, r and theta." in fb.message          # not I and alpha of 1.2
+
+
+def test_review_forward_or_inverse_accepts_an_array():
+    assert ex.forward_or_inverse.check(np.array(RIGHT_KINDS)).passed
+    assert not ex.forward_or_inverse.check(np.array(RIGHT_KINDS[::-1])).passed

@@ -175,6 +175,33 @@ def test_generic_diagnoses_and_notebook_symbols():
     fb = ex.steady_state_amplitude.check(F0 / sp.sqrt((k - m * w**2) ** 2))
     assert not fb.passed and "damp" in fb.message
     fb = ex.damped_eom.check(m * x.diff(rd.t, 2) + c * x.diff(rd.t) + k * x + sp.Symbol("b"))
-    assert fb.diagnosis == "unknown symbol" and "F0, c, k, m, w and x(t)" in fb.message
+    # only the exercise's own symbols are listed (the damped cart has no F0, w)
+    assert fb.diagnosis == "unknown symbol" and "are c, k, m and x(t)." in fb.message
     fb = ex.spring_mass_eom.check(m * x.diff(rd.t, 2) + k * sp.Function("y")(rd.t))
     assert fb.diagnosis == "unknown symbol" and "uses y(t)" in fb.message
+
+
+# -- the student review: an equation divided by a constant ---------------------------------------
+def test_review_the_damped_equation_may_be_divided_by_a_constant(ex):
+    for answer in [xdd + c / m * xd + k / m * x, sp.Eq(xdd, -(c * xd + k * x) / m),
+                   -(xdd + c / m * xd + k / m * x), 3 * (m * xdd + c * xd + k * x)]:
+        fb = ex.damped_eom.check(answer)
+        assert fb.passed, (answer, fb.message)
+    assert "divided by m" in ex.damped_eom.check(xdd + c / m * xd + k / m * x).message
+    # a factor on one term only is still wrong, and the known slips keep their hints
+    assert not ex.damped_eom.check(xdd + c / m * xd + 2 * k / m * x).passed
+    assert_hint(ex.damped_eom.check(xdd - c / m * xd + k / m * x), "sign of the damping term")
+    zeta, wn = sp.symbols("zeta omega_n", positive=True)
+    fb = ex.damped_eom.check(xdd + 2 * zeta * wn * xd + wn**2 * x)
+    assert fb.status == "invalid" and "zeta" in fb.message and "are c, k, m and x(t)." in fb.message
+
+
+def test_review_the_spring_mass_expression_divided_by_m_is_named(ex):
+    for answer in [xdd + k / m * x, sp.Eq(xdd, -k * x / m)]:
+        fb = ex.spring_mass_eom.check(answer)
+        assert not fb.passed and "you divided by m" in fb.message, fb.message
+    assert ex.spring_mass_eom.check(sp.Eq(m * xdd + k * x, sp.Symbol("F"))).passed
+    fb = ex.natural_frequency.check(4.0)
+    assert "your answer is a number; the exercise asks for a formula in k and m" in fb.message
+    fb = ex.spring_mass_eom.check(m * xdd + k * x + sp.Symbol("b"))
+    assert "are k, m and x(t)." in fb.message               # not c, F0, w of 2.2 and 2.4

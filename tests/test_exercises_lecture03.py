@@ -206,7 +206,7 @@ def test_holding_torque_accepts_right_answers():
     (1.25 * 9.81, "arm horizontal"),
     (1.25 * 9.80665 * math.sin(math.radians(60)), "g = 9.81"),
     (-1.25 * 9.81 * math.sin(math.radians(60)), "sign"),
-    (10.62, "differs from the right answer"),                 # rounded: a near miss
+    (10.62, "close (0.0034 % off) but not exact"),            # rounded: a near miss
 ])
 def test_holding_torque_rejects_mistakes_with_their_hint(answer, fragment):
     fb = ex.holding_torque.check(answer)
@@ -254,6 +254,33 @@ def test_generic_diagnoses(name, answer, fragment):
 def test_unknown_symbols_are_named_with_the_notebook_symbols():
     fb = ex.pivot_inertia.check(I + m * r**2 + sp.Symbol("tau"))
     assert fb.status == "invalid" and fb.diagnosis == "unknown symbol"
-    assert "uses tau" in fb.message and "I, g, l, m and r" in fb.message
+    # only the exercise's own symbols are listed, not l and g of the other exercises
+    assert "uses tau" in fb.message and "are I, m and r." in fb.message
     # t cancels here: no unknown symbol
     assert ex.pivot_inertia.check(I + m * r**2 * (sp.sin(t)**2 + sp.cos(t)**2)).passed
+
+
+# -- the student review ------------------------------------------------------------------------
+
+def test_review_pendulum_torque_forms():
+    fb = ex.pendulum_eom.check(thdd + g / l * sp.sin(th))
+    assert not fb.passed and "you divided by l**2*m" in fb.message
+    assert ex.pendulum_eom.check(sp.Eq(m * l**2 * thdd + m * g * l * sp.sin(th),
+                                       sp.Symbol("tau"))).passed
+    fb = ex.pendulum_eom.check(9.81)
+    assert "your answer is a number; the exercise asks for a formula in g, l, m and theta(t)" \
+        in fb.message
+    fb = ex.pendulum_eom.check(m * l**2 * thdd + m * g * l * sp.sin(th) + sp.Symbol("zeta"))
+    assert "are g, l, m and theta(t)." in fb.message        # not I and r of 3.2
+
+
+def test_review_holding_torque_numbers():
+    fb = ex.holding_torque.check(8.495709211125343)          # the 1 kg payload of section 7
+    assert not fb.passed and "payload of 1 kg" in fb.message
+    fb = ex.holding_torque.check(m * g)
+    assert fb.status == "invalid" and "wants a number: put in the given values" in fb.message
+    fb = ex.holding_torque.check(5.0)
+    assert "symbols" not in fb.message
+    # the number the solution shows passes when copied
+    shown = float(ex.holding_torque.solution_text.split("= ")[-1].split(" ")[0])
+    assert ex.holding_torque.check(shown).passed

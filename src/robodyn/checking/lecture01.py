@@ -24,6 +24,7 @@ Example:
 
 from __future__ import annotations
 
+import numpy as np
 import sympy as sp
 
 from ..lagrange import dynamicsymbols, t
@@ -109,8 +110,9 @@ def _check_holding(answer):
         return _invalid(f"Your answer depends on {' and '.join(extra)}, but an arm held at rest "
                         "does not accelerate: its inertia asks for no torque. Write the "
                         "torque in m, g, r and θ.", "inertia at rest")
+    m, g, r, inertia, theta, alpha = _symbols()
     return compare(answer, _holding_expected(), mistakes=_holding_mistakes(),
-                   symbols=_symbols())
+                   symbols=[m, g, r, theta], others=[inertia, alpha])
 
 
 register(Exercise(
@@ -178,7 +180,8 @@ def _check_acceleration(answer):
         return Feedback(False, "Not yet: your answer depends on g, but at θ = 0 the weight "
                                "has no lever arm about the pivot, so gravity asks for no "
                                "torque there.", diagnosis="gravity at the bottom")
-    return compare(answer, _acceleration_expected(), mistakes=mistakes, symbols=_symbols())
+    return compare(answer, _acceleration_expected(), mistakes=mistakes,
+                   symbols=[m, r, _symbols()[3], alpha], others=[g, theta])
 
 
 register(Exercise(
@@ -221,6 +224,8 @@ def _check_classification(answer):
     if answer is None or answer is Ellipsis or answer is NOT_ATTEMPTED:
         return _classification_fail("Not attempted yet: replace the placeholder with your "
                                     "answer.", status="not attempted")
+    if isinstance(answer, np.ndarray):  # an array of the words is the list of them
+        answer = answer.tolist()
     if isinstance(answer, str):
         return _classification_fail(
             f"Your answer is a single string; write a list of {n} words, one per task in "

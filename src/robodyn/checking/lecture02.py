@@ -12,7 +12,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..lagrange import dynamicsymbols, t
-from .registry import Exercise, register
+from .registry import Exercise, own_symbols, register
 
 
 def _spring_mass():
@@ -57,7 +57,8 @@ def _eom_mistakes():
 
 register(Exercise(
     lecture="02", name="spring_mass_eom", title="The spring-mass equation of motion",
-    symbols=_notebook_symbols,
+    # the exercise asks for d/dt ∂L/∂ẋ - ∂L/∂x itself: a multiple of it is named, not passed
+    **own_symbols(_notebook_symbols, "m k"),
     expected=_eom_expected, mistakes=_eom_mistakes, up_to_sign=True,
     hint_text="Compute d/dt(∂L/∂ẋ) - ∂L/∂x with L = ½ m ẋ² - ½ k x², and set it to 0.",
     solution_text="m ẍ + k x = 0, from ∂L/∂ẋ = m ẋ and ∂L/∂x = -k x.",
@@ -94,8 +95,10 @@ def _damped_mistakes():
 
 register(Exercise(
     lecture="02", name="damped_eom", title="The damped spring-mass equation of motion",
-    symbols=_notebook_symbols,
-    expected=_damped_expected, mistakes=_damped_mistakes, up_to_sign=True,
+    **own_symbols(_notebook_symbols, "m k c"),
+    # the exercise asks for an equation (all terms on one side, = 0): any constant
+    # multiple of it is the same equation
+    expected=_damped_expected, mistakes=_damped_mistakes, up_to_sign=True, up_to_factor=True,
     hint_text="L is the same as without the damper; the damper only adds Q = -c ẋ on the "
               "right of d/dt(∂L/∂ẋ) - ∂L/∂x = Q. Bring everything to the left.",
     solution_text="m ẍ + c ẋ + k x = 0: d/dt ∂L/∂ẋ - ∂L/∂x = m ẍ + k x = Q = -c ẋ.",
@@ -125,7 +128,7 @@ def _wn_mistakes():
 
 register(Exercise(
     lecture="02", name="natural_frequency", title="The natural frequency of the spring-mass",
-    symbols=_notebook_symbols,
+    **own_symbols(_notebook_symbols, "m k"),
     expected=_wn_expected, mistakes=_wn_mistakes,
     hint_text="Divide the equation of motion by m and compare it with ẍ + ω_n² x = 0.",
     solution_text="ω_n = √(k/m) (in rad/s); the period is 2π/ω_n = 2π √(m/k).",

@@ -7,7 +7,7 @@ import math
 import sympy as sp
 
 from ..lagrange import dynamicsymbols, t
-from .registry import Exercise, register
+from .registry import Exercise, own_symbols, register
 
 
 def _notebook_symbols():
@@ -54,7 +54,8 @@ def _eom_mistakes():
 
 register(Exercise(
     lecture="03", name="pendulum_eom", title="The equation of motion of the pendulum",
-    symbols=_notebook_symbols,
+    # the exercise asks for the torque τ: a multiple of it is named, not passed
+    **own_symbols(_notebook_symbols, "m l g"),
     expected=_eom_expected, mistakes=_eom_mistakes, up_to_sign=True,
     hint_text="With T = ½ m (l θ̇)² and V = m g l (1 - cos θ), compute ∂L/∂θ̇, its time "
               "derivative and ∂L/∂θ for L = T - V; the torque is d/dt ∂L/∂θ̇ - ∂L/∂θ. Mind the "
@@ -96,7 +97,7 @@ def _pivot_inertia_mistakes():
 
 register(Exercise(
     lecture="03", name="pivot_inertia", title="The rigid body's inertia about the pivot",
-    symbols=_notebook_symbols,
+    **own_symbols(_notebook_symbols, "m r I"),
     expected=_pivot_inertia_expected, mistakes=_pivot_inertia_mistakes,
     hint_text="Write the kinetic energy as that of the centre of mass, ½ m v_c² with "
               "v_c = r θ̇, plus that of the rotation about the centre of mass, ½ I θ̇²; the "
@@ -137,7 +138,7 @@ def _omega_mistakes():
 
 
 register(Exercise(
-    lecture="03", name="natural_frequency", symbols=_notebook_symbols,
+    lecture="03", name="natural_frequency", **own_symbols(_notebook_symbols, "m r I g"),
     title="The small-angle natural frequency of the rigid-body pendulum",
     expected=_omega_expected, mistakes=_omega_mistakes,
     hint_text="Replace sin θ by θ in the equation of motion with τ = 0 and bring it to the "
@@ -186,6 +187,9 @@ def _hold_mistakes():
             _hold(m, L, m_p, g, math.pi / 2),
         "use g = 9.81 m/s², as the exercise states.":
             _hold(m, L, m_p, 9.80665, a),
+        "that is the arm of section 7, with its payload of 1 kg; the exercise's payload is "
+        "1.5 kg.":
+            _hold(m, L, 1.0, g, a),
     }
 
 
@@ -196,5 +200,6 @@ register(Exercise(
     hint_text="At rest θ̇ = θ̈ = 0, so only gravity is left: add the moments of the two "
               "weights about the joint, each weight times its horizontal distance from the "
               "joint. Compute the number with Python rather than typing a rounded one.",
-    solution_text="τ = (m L/2 + m_p L) g sin θ = (2·0.25 + 1.5·0.5)·9.81·sin 60° ≈ 10.6196 N·m.",
+    solution_text="τ = (m L/2 + m_p L) g sin θ = (2·0.25 + 1.5·0.5)·9.81·sin 60° "
+                  "= 10.6196365 N·m (to the 8 digits the check needs: enter it unrounded).",
 ))
