@@ -303,3 +303,29 @@ def test_the_uniform_rod_arm_conserves_energy_and_matches_newton_euler_numerical
         value = tau.xreplace(rates).xreplace({th1: q[0], th2: q[1]})
         expected = np.array([float(v) for v in value])
         assert np.allclose(expected, newton_euler.inverse_dynamics(q, qd, qdd, P), rtol=1e-10)
+
+
+# -- the student review: the arm's symbols, θ1 in M, rows of 4.4 ----------------------------------
+
+def test_review_the_arm_symbols_give_ordinary_wrong_answers():
+    M = ex.mass_matrix.expected()
+    fb = ex.mass_matrix.check(M.subs(m2, m1))
+    assert fb.status == "incorrect" and "m1 appears where the mass m2 belongs" in fb.message
+    assert ex.mass_matrix.check(M + g * sp.ones(2, 2)).status == "incorrect"
+    fb = ex.mass_matrix.check(M + sp.cos(th1) * sp.ones(2, 2))
+    assert fb.diagnosis == "depends on θ1" and "M cannot depend on θ1" in fb.message
+    C = ex.coriolis_matrix.expected().copy()
+    C[1, 1] = I2 * w1
+    assert ex.coriolis_matrix.check(C).status == "incorrect"
+    G = ex.gravity_vector.expected()
+    assert "r1 appears where" in ex.gravity_vector.check(G.subs(r2, r1)).message
+
+
+def test_review_rod_arm_rows_and_equations():
+    R = ex.rod_arm_misprints.expected()
+    one = sp.Matrix([R[0], -R[1]])
+    assert ex.rod_arm_misprints.check(one).passed            # each row is its own equation
+    tau1, tau2 = sp.symbols("tau1 tau2")
+    assert ex.rod_arm_misprints.check([sp.Eq(tau1, R[0]), sp.Eq(tau2, R[1])]).passed
+    fb = ex.rod_arm_misprints.check([sp.Eq(tau1, R[0]), sp.Eq(tau2, 2 * R[1])])
+    assert not fb.passed and "row 2: twice" in fb.message

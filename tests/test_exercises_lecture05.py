@@ -114,7 +114,7 @@ def test_multiplier_value_accepts_right_answers(answer):
     (10.63125, "the sign is off"),
     (-9.81 / 1.6, "centripetal part"),
     (-(0.8 * 3.0 + 9.81) / 1.6, "θ̇ squared"),
-    (-10.63, "differs from the right answer"),
+    (-10.63, "close (0.012 % off) but not exact"),           # rounded
 ])
 def test_multiplier_value_rejects_mistakes_with_their_hint(answer, fragment):
     fb = ex.multiplier_value.check(answer)
@@ -127,3 +127,13 @@ def test_multiplier_value_expected_is_the_numeric_closed_form():
     num = rd.models.cartesian_pendulum().numeric({k: p[k] for k in "mlg"})
     lam = num.constraints.multipliers([0.0, -p["l"]], [p["l"] * p["omega"], 0.0])
     assert lam[0] == pytest.approx(ex.multiplier_value.expected(), rel=1e-12)
+
+
+def test_review_jacobian_strings_and_arrays():
+    ex = rd.checking.exercises("05")
+    x, y = rd.dynamicsymbols("x y")
+    fb = ex.constraint_jacobian.check(["2*x", "2*y"])
+    assert fb.status == "invalid" and "string" in fb.message
+    assert ex.constraint_jacobian.check(np.array([2 * x, 2 * y], dtype=object)).passed
+    fb = ex.multiplier_value.check(sp.Symbol("m"))
+    assert "wants a number" in fb.message

@@ -28,6 +28,12 @@ def _arm():
     return (th1, th2, *sp.symbols("m1 l1 r1 I1 m2 l2 r2 I2 g", positive=True))
 
 
+def _arm_symbols():
+    """The symbols of the notebook's exercise cell: θ1, θ2 (their rates come with them)
+    and the nine parameters; an answer using any of them is compared, not refused."""
+    return list(_arm())
+
+
 # -- 4.1 the mass matrix ------------------------------------------------------------------
 
 
@@ -98,8 +104,27 @@ def _without_theta1(answer):
         return answer
 
 
+def _depends_on_theta1(answer):
+    """Whether a matrix answer changes when θ1 alone changes (not just holds it)."""
+    th1 = _arm()[0]
+    try:
+        matrix = sp.Matrix(answer)
+        if not matrix.has(th1):
+            return False
+        return not compare(matrix.xreplace({th1: th1 + sp.Rational(7, 10)}), matrix,
+                           symbols=_arm_symbols()).passed
+    except Exception:  # not a matrix of formulas: compare has said what is wrong with it
+        return False
+
+
 def _check_M(answer):
-    return compare(_without_theta1(answer), _M_expected(), mistakes=_M_mistakes())
+    answer = _without_theta1(answer)
+    fb = compare(answer, _M_expected(), mistakes=_M_mistakes(), symbols=_arm_symbols())
+    if fb.status == "incorrect" and _depends_on_theta1(answer):
+        return Feedback(False, "Not yet: M cannot depend on θ1: turning the whole arm about "
+                               "joint 1 does not change its inertia.", status="incorrect",
+                        score=fb.score, diagnosis="depends on θ1")
+    return fb
 
 
 register(Exercise(
@@ -163,7 +188,7 @@ def _C_rate_mistakes():
 def _check_C(answer):
     expected = _C_expected()
     mistakes = _C_mistakes()
-    fb = compare(answer, expected, mistakes=mistakes)
+    fb = compare(answer, expected, mistakes=mistakes, symbols=_arm_symbols())
     if fb.passed or fb.status in ("not attempted", "invalid") \
             or any(hint in fb.message for hint in mistakes):
         return fb
@@ -233,7 +258,7 @@ def _G_mistakes():
 
 register(Exercise(
     lecture="04", name="gravity_vector", title="The gravity vector of the 2R arm",
-    expected=_G_expected, mistakes=_G_mistakes,
+    expected=_G_expected, mistakes=_G_mistakes, symbols=_arm_symbols,
     hint_text="Write the heights of the two centres of mass, y_c1 and y_c2, then "
               "V = m1 g y_c1 + m2 g y_c2 and G_i = ∂V/∂θ_i.",
     solution_text="V = m1 g r1 sin θ1 + m2 g (l1 sin θ1 + r2 sin(θ1 + θ2)), so "
@@ -322,7 +347,9 @@ def _rod_mistakes():
 register(Exercise(
     lecture="04", name="rod_arm_misprints",
     title="The misprints in a course source's uniform-rod equations",
-    expected=_rod_expected, mistakes=_rod_mistakes, up_to_sign=True,
+    # each row, τ_i = ..., is an equation of its own: it may be written with its sides
+    # swapped (its sign flipped) on its own, as 3.1's single equation may
+    expected=_rod_expected, mistakes=_rod_mistakes, up_to_sign=True, symbols=_arm_symbols,
     hint_text="Test the printed equations against facts that must hold: M is symmetric; τ2 "
               "cannot depend on link 1's mass; with m2 = 0 the arm is one rigid link, with "
               "no velocity terms; only symbols of the model may appear. Or substitute "

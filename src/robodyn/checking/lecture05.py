@@ -9,10 +9,11 @@ Example:
 
 from __future__ import annotations
 
+import numpy as np
 import sympy as sp
 
 from ..lagrange import dynamicsymbols, t
-from .compare import NOT_ATTEMPTED, compare
+from .compare import NOT_ATTEMPTED, _has_text, compare
 from .registry import Exercise, register
 
 # -- 5.1 the constraint Jacobian of the Cartesian pendulum ------------------------------------
@@ -46,7 +47,12 @@ def _jacobian_mistakes():
 
 
 def _row(answer):
-    """A plain list [a, b] means the row (a, b): Ψ has one row per constraint."""
+    """A plain list [a, b] (or a 1-D array) means the row (a, b): Ψ has one row per
+    constraint. Text is left as it is, for compare to say that it is text."""
+    if isinstance(answer, np.ndarray) and answer.ndim == 1:
+        answer = answer.tolist()
+    if _has_text(answer):
+        return answer
     if isinstance(answer, (list, tuple)) and len(answer) == 2 and \
             not any(isinstance(a, (list, tuple, sp.MatrixBase)) for a in answer):
         return sp.Matrix([list(answer)])
