@@ -19,12 +19,24 @@ wrong point (``I`` vs ``I + m r²``), the velocity-product (Coriolis and
 centripetal) terms dropped, halved or doubled, a number put in for g, one term
 (of one entry) dropped, halved, doubled or with its sign flipped, and, entry by
 entry for a matrix, which entries are off and how (with a score: the fraction of
-entries right). A message never shows the expected answer.
+entries right), a constant multiple of an equation ("you divided by m"), a
+number where a formula is asked for, and, for an exercise whose answer is a number,
+a rounded value (how far off) or a formula where the number is asked for. A
+message never shows the expected answer.
+
+How an answer may be written: ``sp.Eq(a, b)`` is read as a - b, but ``τ = expr``
+(one side a lone symbol the exercise does not know) as expr; ``up_to_sign``
+accepts the opposite sign of an equation (row by row for a column of equations)
+and ``up_to_factor`` any constant multiple of it (constant: free of the
+coordinates, their rates and time). The random points come in twins that share
+the parameters and differ in the coordinates, which is how a factor is told to be
+constant.
 
 An exercise module (``lectureNN.py``) lists only the mistakes these do not cover,
-with its own words; ``symbols=`` names the symbols its notebook defines, so that an
-answer using them is compared (and, when wrong, diagnosed) instead of being told
-that it uses a symbol the exercise does not know.
+with its own words; ``symbols=`` names the exercise's own symbols (listed when an
+answer uses an unknown one) and ``others=`` those the notebook defines for other
+exercises, so that an answer using them is compared (and, when wrong, diagnosed)
+instead of being told that it uses a symbol the exercise does not know.
 
 Example:
     >>> import sympy as sp
