@@ -257,3 +257,12 @@ def test_the_swallowed_exception_is_recognised():
 
     x = sp.Symbol("x")
     assert _swallowed(compare(Broken(x), x))
+
+
+@pytest.mark.parametrize("lecture, name", CASES, ids=IDS)
+def test_the_repr_of_an_exercise_shows_no_answer_hint_or_solution(lecture, name):
+    exercise = getattr(rd.checking.exercises(lecture), name)
+    shown = repr(exercise) + repr(rd.checking.exercises(lecture))
+    for secret in (exercise.hint_text, exercise.solution_text):
+        assert not secret or secret not in shown
+    assert "expected=" not in shown and "mistakes=" not in shown

@@ -3,6 +3,7 @@
 import base64
 import io
 
+import ipywidgets
 import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
@@ -165,8 +166,11 @@ def test_plotting_rejects_bad_arguments(pend_traj, arm_traj):
 
 
 # -- widgets --------------------------------------------------------------------------
-@pytest.fixture
-def explorer(capsys):
+# every explorer test runs live (ipywidgets) and in the static mode the grader uses
+@pytest.fixture(params=["live", "static"])
+def explorer(request, capsys, monkeypatch):
+    if request.param == "static":
+        monkeypatch.setenv("ROBODYN_STATIC_EXPLORERS", "1")
     ex = rd.widgets.explore(rd.models.pendulum(), PEND, q0=[0.3], t_end=6.0)
     capsys.readouterr()  # outside a kernel the figure's repr goes to stdout
     return ex
@@ -198,6 +202,18 @@ def test_explorer_follows_the_initial_angle_slider(explorer):
     assert explorer.trajectory.q[:, 0].max() == pytest.approx(1.0, abs=1e-3)
 
 
+def test_static_sliders_hold_their_range_and_tell_only_of_changes(monkeypatch, capsys):
+    monkeypatch.setenv("ROBODYN_STATIC_EXPLORERS", "1")
+    ex = rd.widgets.explore(rd.models.pendulum(), PEND, q0=[0.3], t_end=2.0)
+    first = ex.trajectory
+    ex.sliders["l"].value = 1.0  # unchanged: no new simulation, as a FloatSlider
+    assert ex.trajectory is first
+    ex.sliders["l"].value = 10.0  # beyond max = 3: clipped, as a FloatSlider
+    assert ex.sliders["l"].value == 3.0 and ex.trajectory.model.params["l"] == 3.0
+    monkeypatch.setenv("ROBODYN_STATIC_EXPLORERS", "0")  # "0" is off
+    assert isinstance(rd.widgets.explore(rd.models.pendulum(), PEND).widget, ipywidgets.Widget)
+
+
 def test_explorer_survives_a_positive_parameter_at_zero(explorer):
     explorer.sliders["m"].value = 0.0  # the slider's minimum: refused by simulate as is
     assert explorer.trajectory.model.params["m"] > 0
@@ -205,10 +221,14 @@ def test_explorer_survives_a_positive_parameter_at_zero(explorer):
 
 def test_explorer_mimebundle(explorer):
     bundle = explorer._repr_mimebundle_()
-    assert {"image/png", "application/vnd.jupyter.widget-view+json", "text/plain"} <= set(bundle)
+    assert {"image/png", "text/plain"} <= set(bundle)
     assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG\r\n\x1a\n")
-    assert bundle["application/vnd.jupyter.widget-view+json"]["model_id"] == \
-        explorer.widget.model_id
+    if explorer.widget is None:  # the static mode: no widget view, no widget at all
+        assert set(bundle) == {"image/png", "text/plain"}
+        assert not any(isinstance(s, ipywidgets.Widget) for s in explorer.sliders.values())
+    else:
+        assert bundle["application/vnd.jupyter.widget-view+json"]["model_id"] == \
+            explorer.widget.model_id
     assert bundle["text/plain"].startswith("<Explorer of the pendulum")
     assert plt.get_fignums() == []  # the figures do not pile up in pyplot
 

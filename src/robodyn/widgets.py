@@ -4,6 +4,12 @@ In a live kernel `explore` shows sliders and a plot. Its display also carries a
 PNG of the starting plot, which is what the static HTML course pages show in
 the widget's place (the book is configured not to render widget views).
 
+With the environment variable ROBODYN_STATIC_EXPLORERS=1 (the grader sets it) an
+explorer makes no ipywidgets at all: its sliders are plain settings that still
+re-simulate when set, and its display is the PNG. Widgets talk to the notebook
+over comm messages, and a notebook run by nbclient can hang on them
+(jupyter/nbclient#312), which a batch run must not.
+
 Example:
     >>> import robodyn as rd
     >>> ex = rd.widgets.explore(rd.models.pendulum(), {'m': 1.0, 'l': 1.0, 'g': 9.81},
@@ -16,6 +22,7 @@ from __future__ import annotations
 
 import base64
 import io
+import os
 import zlib
 from functools import lru_cache
 
@@ -104,11 +111,39 @@ _PLOTS = {"q": (lambda tr, ax: plotting.plot_time_series(tr, "q", ax), _update_s
           "arm": (lambda tr, ax: plotting.plot_arm(tr, ax=ax), _update_arm)}
 
 
+def _static():
+    """Whether explorers are to make no widgets (see the module docstring)."""
+    return os.environ.get("ROBODYN_STATIC_EXPLORERS", "") not in ("", "0")
+
+
+class _Setting:
+    """A slider's stand-in in the static mode: a value in [min, max] that calls its
+    observers when it is set, as an ipywidgets FloatSlider does."""
+
+    def __init__(self, value, min, max, step, description, **_):
+        self.min, self.max, self.step, self.description = min, max, step, description
+        self._value, self._observers = value, []
+
+    @property
+    def value(self):
+        return self._value
+
+    @value.setter
+    def value(self, value):
+        old, self._value = self._value, min(max(float(value), self.min), self.max)
+        if self._value != old:
+            for observer in self._observers:
+                observer({"name": "value", "old": old, "new": self._value})
+
+    def observe(self, handler, names="value"):
+        self._observers.append(handler)
+
+
 class Explorer:
     """Sliders for parameters and initial state, and the plots they drive.
 
-    Attributes: `sliders` (name -> slider), `widget` (the ipywidgets box),
-    `trajectory` (the latest simulation), `png` (its picture), `update()`
+    Attributes: `sliders` (name -> slider), `widget` (the ipywidgets box; None in the
+    static mode), `trajectory` (the latest simulation), `png` (its picture), `update()`
     (re-simulate and redraw).
     """
 
@@ -129,14 +164,17 @@ class Explorer:
             if p not in _PLOTS:
                 raise ValueError(f"plots has {p!r}; the plots are {sorted(_PLOTS)}")
         self.plots, self.tau = tuple(plots), tau
+        self._slider = _Setting if _static() else W.FloatSlider
         self.sliders = self._make_sliders(vary)
         self._model = lru_cache(maxsize=32)(
             lambda values: system.numeric(dict(zip(self.params, values, strict=True))))
-        self.output = W.Output()
         for s in self.sliders.values():
             s.observe(lambda change: self.update(), names="value")
-        self.widget = W.VBox([W.HBox(list(self.sliders.values()),
-                                     layout=W.Layout(flex_flow="row wrap")), self.output])
+        self.output = self.widget = None
+        if not _static():
+            self.output = W.Output()
+            self.widget = W.VBox([W.HBox(list(self.sliders.values()),
+                                         layout=W.Layout(flex_flow="row wrap")), self.output])
         self.trajectory = None
         self._figure = None  # made on the first update, then redrawn in place
         self.update()
@@ -162,13 +200,13 @@ class Explorer:
                 if not low <= value <= high:  # the slider would silently clip it
                     raise ValueError(f"params[{name!r}] = {value:g} lies outside "
                                      f"vary[{name!r}] = {vary[name]!r}")
-            sliders[name] = W.FloatSlider(value=value, min=low, max=high,
+            sliders[name] = self._slider(value=value, min=low, max=high,
                                           step=(high - low) / 100, description=name,
                                           continuous_update=False)
         for k, c in enumerate(self.system.coordinates):
             label = plotting.coordinate_label(str(c.func))
             reach = max(np.pi, 2 * abs(float(self.q0[k])))  # the slider must hold q0
-            sliders[f"q0[{k}]"] = W.FloatSlider(
+            sliders[f"q0[{k}]"] = self._slider(
                 value=float(self.q0[k]), min=-reach, max=reach, step=0.01,
                 description=f"{label}(0)", continuous_update=False)
         return sliders
@@ -218,7 +256,7 @@ class Explorer:
                     pil_kwargs={"compress_level": 1, "compress_type": zlib.Z_RLE})
         self.png = buffer.getvalue()
         from IPython import get_ipython
-        if get_ipython() is None:  # plain Python: no notebook to show it in
+        if get_ipython() is None or self.output is None:  # no notebook, or no widget
             return
         from IPython.display import Image, display
         with self.output:
@@ -226,7 +264,8 @@ class Explorer:
             display(Image(data=self.png, format="png"))
 
     def _repr_mimebundle_(self, include=None, exclude=None):
-        bundle = dict(self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
+        bundle = {} if self.widget is None else dict(
+            self.widget._repr_mimebundle_(include=include, exclude=exclude) or {})
         # the picture of the latest update: the sliders' state, not simulated again
         bundle["image/png"] = base64.b64encode(self.png).decode("ascii")
         bundle["text/plain"] = f"<Explorer of {self.system.name}: sliders " \

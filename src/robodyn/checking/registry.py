@@ -65,10 +65,12 @@ class Exercise:
     lecture: str
     name: str
     title: str
-    expected: object = None
-    mistakes: object = None
-    hint_text: str = ""
-    solution_text: str = ""
+    # not in the repr: typing `ex` in a cell must not print the answers (they ship with
+    # the library all the same, so graded work relies on the grader, not on secrecy)
+    expected: object = field(default=None, repr=False)
+    mistakes: object = field(default=None, repr=False)
+    hint_text: str = field(default="", repr=False)
+    solution_text: str = field(default="", repr=False)
     up_to_sign: bool = False
     rtol: float = 1e-8
     check_fn: object = field(default=None, repr=False)
