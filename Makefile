@@ -29,7 +29,9 @@ book-student: $(STAMP)
 	rm -rf $(STUDENT_SRC) $(STUDENT)
 	mkdir -p $(STUDENT_SRC)
 	cp -r _toc.yml book $(STUDENT_SRC)/
-	sed 's/^title: "\(.*\)"/title: "\1 (student edition)"/' _config.yml > $(STUDENT_SRC)/_config.yml
+	sed -e 's/^title: "\(.*\)"/title: "\1 (student edition)"/' \
+	    $(if $(STUDENT_REPO),-e 's|^  url: .*|  url: $(STUDENT_REPO)|') \
+	    _config.yml > $(STUDENT_SRC)/_config.yml
 	$(PY) -m robodyn.release lectures --out $(STUDENT_SRC)/lectures --quiet
 	$(JB) $(STUDENT_SRC) --path-output $(STUDENT) $(JBFLAGS)
 	@echo
