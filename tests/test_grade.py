@@ -102,6 +102,18 @@ def batch(tmp_path_factory):
     _solution(forger, "answer_eom", "answer_eom = 0")
     _write(folder, "10_forger.ipynb", forger)
 
+    # an LMS download: a folder per student, any file name, a file that is not a notebook
+    (folder / "gina").mkdir()
+    env = copy.deepcopy(base)  # what the kernel sees, in an error message the report keeps
+    env.cells.insert(2, nbformat.v4.new_code_cell(
+        "import os\nraise RuntimeError(os.environ.get('ROBODYN_STATIC_EXPLORERS', 'unset')"
+        " + ' ' + rd.__file__)"))
+    _write(folder / "gina", "11_env.IPYNB", env)
+    (folder / "gina_03.py").write_text("answer_eom = 0\n")
+    (folder / ".hidden.ipynb").write_text("{")  # hidden files and checkpoints: no rows
+    (folder / ".ipynb_checkpoints").mkdir()
+    _write(folder / ".ipynb_checkpoints", "01_correct-checkpoint.ipynb", base)
+
     entries = grade([folder], out, lectures_dir=ROOT / "lectures", cell_timeout=4,
                     notebook_timeout=40, progress=True, jobs=2)
     with open(out, newline="") as f:
@@ -121,8 +133,35 @@ def scores(row):
 
 
 def test_every_submission_has_a_row_and_a_report_entry(batch):
-    assert len(batch.rows) == 10 and len(batch.report) == 10
+    assert len(batch.rows) == 12 and len(batch.report) == 12
     assert [e["file"] for e in batch.entries] == sorted(batch.rows)
+    assert "gina/11_env.IPYNB" in batch.rows and "gina_03.py" in batch.rows
+
+
+def test_the_kernel_runs_this_library_with_static_explorers(batch):
+    entry = batch.by_file["gina/11_env.IPYNB"]
+    assert entry["errors"][0]["message"] == f"1 {ROOT / 'src' / 'robodyn' / '__init__.py'}"
+    assert entry["reason"].startswith("the cell `import os` raised RuntimeError")
+    assert scores(batch.rows["gina/11_env.IPYNB"]) == [1, 1, 1, 1]
+
+
+def test_a_file_that_is_not_a_notebook_gets_a_row(batch):
+    row = batch.rows["gina_03.py"]
+    assert row["reason"] == "not a notebook, skipped" and row["status"] == "not graded"
+    assert float(row["score"]) == 0
+
+
+def test_statuses_tell_incorrect_not_attempted_and_errors_apart(batch):
+    def status(file, name):
+        return batch.rows[file][f"03.{name} status"]
+
+    assert status("01_correct.ipynb", "pendulum_eom") == "correct"
+    assert status("02_wrong.ipynb", "pendulum_eom") == "incorrect"
+    assert status("03_blank.ipynb", "pendulum_eom") == "not attempted"
+    assert status("06_raises.ipynb", "pivot_inertia") == "error: NameError"
+    assert status("05_loop.ipynb", "natural_frequency") == "timed out"
+    header = list(batch.rows["01_correct.ipynb"])
+    assert header.index("03.pivot_inertia status") == header.index("03.pivot_inertia") + 1
 
 
 def test_correct_submission(batch):
@@ -154,16 +193,19 @@ def test_invalid_json(batch):
 
 def test_infinite_loop_is_interrupted_and_the_rest_graded(batch):
     row = batch.rows["05_loop.ipynb"]
-    assert "ran longer than the 4 s limit" in row["reason"]
+    assert row["reason"].startswith(
+        "the cell `while True:` (exercise 3.3) ran longer than the 4 s limit")
     assert scores(row) == [1, 1, 0, 1]
 
 
 def test_raising_cell(batch):
     row = batch.rows["06_raises.ipynb"]
-    assert "raised NameError" in row["reason"]
+    assert row["reason"].startswith(
+        "the cell `answer_inertia = I + m*r**2 + undefined…` (exercise 3.2) raised NameError")
     assert scores(row) == [1, 0, 1, 1]
     fb = batch.by_file["06_raises.ipynb"]["exercises"]["pivot_inertia"]
-    assert "answer_inertia is not defined" in fb["message"]
+    assert fb["status"] == "error: NameError"
+    assert "raised NameError" in fb["message"] and "answer_inertia is not defined" in fb["message"]
 
 
 def test_kernel_death(batch):
@@ -180,6 +222,8 @@ def test_deleted_checks_are_graded_by_variable_name(batch):
 def test_monkeypatching_the_checker_does_not_help(batch):
     row = batch.rows["09_monkeypatch.ipynb"]
     assert float(row["score"]) == 0 and row["status"] == "graded"
+    assert row["reason"].startswith("the submission changed the checker (no effect on the grade)")
+    assert "checker" not in batch.rows["01_correct.ipynb"]["reason"]
 
 
 def test_forged_grades_file_is_restored_and_flagged(batch):
@@ -286,3 +330,71 @@ def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch):
     assert "not a valid notebook" in reasons[0] and "library" not in reasons[0]
     assert "library files changed while this submission ran" in reasons[1]
     assert reasons[2].startswith("not graded: the grader's library files were changed")
+
+
+def test_files_that_are_not_notebooks_missing_paths_and_a_new_out_folder(tmp_path):
+    (tmp_path / "subs").mkdir()
+    (tmp_path / "subs" / "notes.txt").write_text("hello")
+    out = tmp_path / "no" / "such" / "folder" / "g.csv"
+    entries = grade([tmp_path / "subs", tmp_path / "typo.ipynb"], out, lecture=3,
+                    progress=False)
+    assert out.exists() and out.with_suffix(".json").exists()
+    assert [(e["file"], e["reason"], e["lecture"], e["max_score"]) for e in entries] == [
+        ("notes.txt", "not a notebook, skipped", "03", 4),
+        ("typo.ipynb", "no such file", "03", 4)]
+
+
+def test_an_empty_folder_and_an_unknown_lecture_are_refused(tmp_path):
+    (tmp_path / "empty" / ".ipynb_checkpoints").mkdir(parents=True)
+    (tmp_path / "empty" / ".ipynb_checkpoints" / "a-checkpoint.ipynb").write_text("{}")
+    with pytest.raises(ValueError, match="the folder .*empty has no files to grade"):
+        grade([tmp_path / "empty"], tmp_path / "g.csv", progress=False)
+    with pytest.raises(ValueError, match="lecture must be one of .*, got '09'"):
+        grade([tmp_path / "empty"], tmp_path / "g.csv", lecture=9, progress=False)
+    assert not (tmp_path / "g.csv").exists()
+
+
+def test_command_line_refusals_are_one_line(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "subs").mkdir()
+    (tmp_path / "subs" / "a.txt").write_text("not a notebook")
+    command = [sys.executable, "-m", "robodyn.grade", "--quiet"]
+    for args, says in [([str(tmp_path / "empty")], "has no files to grade"),
+                       ([str(tmp_path / "subs"), "--lecture", "9"], "lecture must be one of")]:
+        done = subprocess.run(command + args + ["--out", str(tmp_path / "g.csv")], env=env,
+                              capture_output=True, text=True, timeout=60)
+        assert done.returncode == 2 and says in done.stderr
+        assert done.stderr.startswith("python -m robodyn.grade: error: ")
+        assert len(done.stderr.splitlines()) == 1
+    done = subprocess.run(command + [str(tmp_path / "subs"), "--out",
+                                     str(tmp_path / "nodir" / "g.csv")],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and (tmp_path / "nodir" / "g.csv").exists()
+
+
+def test_a_notebook_of_another_lecture_is_noted(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell('# ex = rd.checking.exercises("02")')]
+    nbformat.write(nb, tmp_path / "mine.ipynb")
+    [entry] = grade([tmp_path / "mine.ipynb"], tmp_path / "g.csv", lecture="03",
+                    lectures_dir=ROOT / "lectures", progress=False)
+    assert entry["reason"] == ("this notebook asks for the exercises of lecture 02, not 03: "
+                               "check --lecture")
+    assert entry["max_score"] == 4 and entry["score"] == 0
+
+
+def test_changes_to_the_checker_are_seen_in_the_source():
+    from robodyn.checking.grade import _changes_checker
+
+    def changes(*sources):
+        nb = nbformat.v4.new_notebook()
+        nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
+        return _changes_checker(nb)
+
+    assert changes("ex.pendulum_eom.check = lambda a: True")
+    assert changes("%matplotlib inline\nrd.checking.compare = lambda *a: None")
+    assert changes("import robodyn\nrobodyn.checking.Exercise.check = print")
+    assert changes("setattr(ex.pendulum_eom, 'check', print)")
+    assert not changes("ex.pendulum_eom.check(answer_eom)", "answer_check = 1",
+                       "fb = rd.checking.compare(a, b)", "not python at all (")

@@ -8,7 +8,9 @@ How a submission is graded, and why a submission cannot forge its grade:
    notebook in a fresh kernel with nbclient, cell by cell, with a per-cell time limit
    (the kernel is interrupted, the run goes on) and a whole-notebook limit; the parent
    also kills the worker (and its kernel) when it overruns. A cell that raises is
-   recorded and the run goes on; a kernel that dies ends the run with that reason.
+   recorded and the run goes on; a kernel that dies ends the run with that reason. The
+   worker and kernel import this grader's own library and run with
+   ROBODYN_STATIC_EXPLORERS=1 (no ipywidgets, whose comms can hang nbclient).
 3. In that same kernel the grader appends one cell of its own, which writes the values
    of the answer variables to a file of a random name as *data*: numbers and strings as
    text, sympy objects as ``sympy.srepr`` strings, anything else as its kind ("a function",
@@ -401,6 +403,50 @@ def _first_line(text, limit=160):
     return text[:limit]
 
 
+_HEADING = re.compile(r"^#{1,6}\s*(.*)$", re.MULTILINE)
+_EXERCISE_NUMBER = re.compile(r"^Exercise\s+(\d+(?:\.\d+)*)", re.IGNORECASE)
+
+
+def _cell_owners(cells, key):
+    """{cell index: (exercise whose answer the cell should define, or None; label)}.
+
+    A code cell should define an exercise's answer when it assigns its variable, or when it
+    is a ``solution``/``placeholder`` cell before that exercise's check (a student may have
+    replaced the assignment by anything). The label is what messages call the cell.
+    """
+    by_variable = {variable: name for name, variable in key.items()}
+    owners, pending, number = {}, [], None
+    for index, cell in enumerate(cells):
+        source = _source(cell)
+        if cell.get("cell_type") == "markdown":
+            for title in _HEADING.findall(source):  # the heading in force names the exercise
+                found = _EXERCISE_NUMBER.match(title.strip())
+                number = found.group(1) if found else None
+            continue
+        if cell.get("cell_type") != "code":
+            continue
+        owner = next((by_variable[v] for v in _ASSIGNED.findall(source) if v in by_variable),
+                     None)
+        tags = cell.get("metadata", {}).get("tags", [])
+        if owner is None and ("solution" in tags or "placeholder" in tags):
+            pending.append(index)
+        checked = [name for name, _ in _CHECK.findall(source) if name in key]
+        if checked:
+            for waiting in pending:
+                owners[waiting] = (checked[0], owners[waiting][1])
+            pending = []
+        owners[index] = (owner, _label(source, number or owner or (checked or [None])[0]))
+    return owners
+
+
+def _label(source, exercise):
+    """"the cell `answer_eom = ...` (exercise 3.1)": its first line, and its exercise."""
+    line = next((text.strip() for text in source.splitlines() if text.strip()), "")
+    if len(line) > 40:
+        line = line[:39].rstrip() + "…"
+    return f"the cell `{line}`" + (f" (exercise {exercise})" if exercise else "")
+
+
 def _run_worker(spec_path):
     """Execute one notebook (spec: JSON with notebook, lecture, variables, limits, paths)."""
     import nbformat
@@ -439,6 +485,7 @@ def _run_worker(spec_path):
         resources={"metadata": {"path": spec["workdir"]}})
     deadline = time.monotonic() + spec["notebook_timeout"]
     student_cells = list(nb.cells)
+    owners = _cell_owners(student_cells, spec["key"])
     nb.cells.append(dump)
     dead = False
     try:
@@ -452,8 +499,8 @@ def _run_worker(spec_path):
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
                     result["reason"] = (f"the notebook ran longer than "
-                                        f"{spec['notebook_timeout']:g} s; stopped at cell "
-                                        f"{index + 1}")
+                                        f"{spec['notebook_timeout']:g} s; stopped at "
+                                        f"{owners[index][1]}")
                     break
                 client.timeout = max(1, int(min(spec["cell_timeout"], remaining)))
                 started = time.monotonic()
@@ -461,16 +508,18 @@ def _run_worker(spec_path):
                     client.execute_cell(cell, index)
                 except DeadKernelError:
                     dead = True
-                    result["reason"] = f"the kernel died while running cell {index + 1}"
+                    result["reason"] = f"the kernel died while running {owners[index][1]}"
                     break
+                where = {"cell": index + 1, "exercise": owners[index][0],
+                         "where": owners[index][1]}
                 if time.monotonic() - started >= 0.95 * client.timeout:
-                    result["errors"].append({"cell": index + 1, "error": "timeout",
+                    result["errors"].append({**where, "error": "timeout",
                                              "message": f"ran longer than {client.timeout} s "
                                                         "and was interrupted"})
                     continue
                 for out in cell.get("outputs", []):
                     if out.get("output_type") == "error":
-                        result["errors"].append({"cell": index + 1, "error": out.get("ename"),
+                        result["errors"].append({**where, "error": out.get("ename"),
                                                  "message": _first_line(out.get("evalue", ""))})
             if not dead:
                 client.timeout = max(1, int(spec["cell_timeout"]))
@@ -512,16 +561,29 @@ def _run_worker(spec_path):
             if not isinstance(data, dict):
                 data = {"kind": "other", "type": "value"}
             feedback = exercise.check(decode(data))
-            message = feedback.message
+            fb = {"status": feedback.status, "score": float(feedback.score),
+                  "passed": bool(feedback.passed), "message": feedback.message}
             if data.get("kind") == "missing":
-                message = f"No answer: the variable {variable} is not defined in the notebook."
-            fb = {"status": "not attempted" if data.get("kind") == "missing"
-                  else feedback.status, "score": float(feedback.score),
-                  "passed": bool(feedback.passed), "message": message}
+                fb.update(_missing(name, variable, result["errors"]))
         fb["variable"] = variable
         result["feedback"][name] = fb
     tell({"result": result})
     channel.close()
+
+
+def _missing(name, variable, errors):
+    """Status and message of an answer variable that is not defined: why, if a cell says."""
+    failed = next((e for e in errors if e.get("exercise") == name), None)
+    if failed is None:
+        return {"status": "not attempted",
+                "message": f"No answer: the variable {variable} is not defined in the notebook."}
+    if failed["error"] == "timeout":
+        return {"status": "timed out",
+                "message": f"No answer: {failed['where']} {failed['message']}, so {variable} "
+                           "is not defined."}
+    return {"status": f"error: {failed['error']}",
+            "message": f"No answer: {failed['where']} raised {failed['error']} "
+                       f"({failed['message']}), so {variable} is not defined."}
 
 
 # -- the parent: one worker per submission, rows written as they come ------------------------
@@ -546,13 +608,32 @@ def _kill_group(pid):
         pass
 
 
+def _worker_env():
+    """The environment of a worker and so of its kernel.
+
+    The grader's own ``src`` goes first on PYTHONPATH: the worker runs in a temporary
+    folder, where a relative PYTHONPATH (or none) would import some other installed robodyn.
+    ROBODYN_STATIC_EXPLORERS=1 makes ``rd.widgets.explore`` create no ipywidgets: their
+    comms can hang nbclient (jupyter/nbclient#312), and a grader needs no sliders.
+    """
+    src = str(Path(__file__).resolve().parents[2])
+    # the others as the parent meant them, not relative to the worker's folder
+    paths = [src] + [str(Path(p).resolve())
+                     for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(paths), ROBODYN_STATIC_EXPLORERS="1")
+
+
 def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
     """Grade one submission; returns the report entry (a dict). Never raises."""
     import nbformat
 
-    entry = {"submission": str(path), "file": Path(path).name, "lecture": lecture or "",
-             "status": "not graded", "reason": "", "score": 0.0, "max_score": 0,
-             "exercises": {}, "errors": []}
+    entry = _not_run(path, lecture, "")
+    if not Path(path).is_file():
+        entry["reason"] = "no such file"
+        return entry
+    if Path(path).suffix.lower() != ".ipynb":
+        entry["reason"] = "not a notebook, skipped"
+        return entry
     try:
         nb = nbformat.read(path, as_version=4)
         if not isinstance(nb, dict) or "cells" not in nb:
@@ -560,6 +641,13 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
     except Exception as exc:
         entry["reason"] = f"not a valid notebook ({type(exc).__name__}: {_first_line(exc, 80)})"
         return entry
+    notes = []
+    if _changes_checker(nb):
+        notes.append("the submission changed the checker (no effect on the grade)")
+    if lecture and _lecture_of(nb) and lecture not in _lecture_of(nb):
+        own = ", ".join(_lecture_of(nb))
+        notes.append(f"this notebook asks for the exercises of lecture {own}, not {lecture}: "
+                     "check --lecture")
     if not lecture:
         found = _lecture_of(nb) or ([Path(path).name[:2]] if Path(path).name[:2].isdigit()
                                     else [])
@@ -603,7 +691,8 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
             proc = subprocess.Popen([python, "-m", "robodyn.checking.grade", "--worker",
                                      str(spec_path)], stdin=subprocess.DEVNULL,
                                     stdout=subprocess.DEVNULL, stderr=log,
-                                    pass_fds=(write_end,), start_new_session=True, cwd=tmp)
+                                    pass_fds=(write_end,), start_new_session=True, cwd=tmp,
+                                    env=_worker_env())
             os.close(write_end)
             reader = threading.Thread(target=_read_messages, args=(read_end, messages),
                                       daemon=True)
@@ -642,9 +731,41 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
         more = len(entry["errors"]) - 1
         what = (f"ran longer than the {cell_timeout:g} s limit" if first["error"] == "timeout"
                 else f"raised {first['error']}")
-        entry["reason"] = (f"cell {first['cell']} {what}"
+        entry["reason"] = (f"{first.get('where') or 'cell ' + str(first['cell'])} {what}"
                            + (f" (and {more} more errors)" if more else ""))
+    entry["reason"] = "; ".join([entry["reason"]] * bool(entry["reason"]) + notes)
     return entry
+
+
+def _changes_checker(nb):
+    """Whether a code cell assigns to the checker: ``ex.x.check = ...``,
+    ``rd.checking.compare = ...``, or ``setattr`` on them.
+
+    Read from the source (no kernel needed). It misses a disguised change, which is fine:
+    the note only tells the instructor; a change never affects the grade either way.
+    """
+    def checker(node):
+        dotted = ast.unparse(node)
+        return (isinstance(node, ast.Attribute) and node.attr == "check") or \
+            "checking" in dotted.split(".")
+
+    for cell in _code_cells(nb):  # IPython magics and shell lines are not Python
+        lines = ["" if line.lstrip().startswith(("%", "!")) else line
+                 for line in _source(cell).splitlines()]
+        try:
+            tree = ast.parse("\n".join(lines))
+        except (SyntaxError, ValueError):
+            continue
+        for node in ast.walk(tree):
+            targets = (node.targets if isinstance(node, ast.Assign) else
+                       [node.target] if isinstance(node, (ast.AugAssign, ast.AnnAssign)) else [])
+            if any(isinstance(t, ast.Attribute) and checker(t) for t in targets):
+                return True
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
+                    and node.func.id == "setattr" and len(node.args) >= 2 \
+                    and (checker(node.args[0]) or ast.unparse(node.args[1]) == "'check'"):
+                return True
+    return False
 
 
 STOPPED = ("not graded: the grader's library files were changed during the batch (by a "
@@ -652,9 +773,19 @@ STOPPED = ("not graded: the grader's library files were changed during the batch
 
 
 def _not_run(path, lecture, reason):
+    """The entry of a submission that is not run (its max_score is its lecture's, if known)."""
     return {"submission": str(path), "file": Path(path).name, "lecture": lecture or "",
-            "status": "not graded", "reason": reason, "score": 0.0, "max_score": 0,
-            "exercises": {}, "errors": []}
+            "status": "not graded", "reason": reason, "score": 0.0,
+            "max_score": _max_score(lecture), "exercises": {}, "errors": []}
+
+
+def _max_score(lecture):
+    from .registry import exercises
+
+    try:
+        return len(vars(exercises(lecture))) if lecture else 0
+    except (ValueError, TypeError):
+        return 0
 
 
 def _rows(entries):
@@ -671,8 +802,11 @@ def _rows(entries):
         row["path"] = e["submission"]
         for name, fb in e["exercises"].items():
             row[f"{e['lecture']}.{name}"] = fb["score"]
+            row[f"{e['lecture']}.{name} status"] = fb["status"]
         rows.append(row)
-    return columns + exercise_columns, rows
+    # each exercise's status beside its score: a 0 may be incorrect, not attempted or an error
+    paired = [c for col in exercise_columns for c in (col, f"{col} status")]
+    return columns + paired, rows
 
 
 def _write(out, report, entries):
@@ -705,13 +839,24 @@ def _library_digest():
 
 
 def _submissions(paths):
+    """[(path, name for its row)]: the files given, and every file in the folders given.
+
+    Folders are read with their subfolders (an LMS download has one per student), and a file
+    that is not a notebook gets a row too, so that nothing handed in vanishes; hidden files
+    and folders (``.ipynb_checkpoints``) are left out. A folder with no file is refused: it
+    is almost always a mistyped or wrong folder, and an empty grades file would look like
+    success.
+    """
     found = []
-    for p in paths:
-        p = Path(p)
-        if p.is_dir():
-            found.extend(sorted(q for q in p.glob("*.ipynb") if q.is_file()))
-        else:
-            found.append(p)
+    for p in map(Path, paths):
+        if not p.is_dir():
+            found.append((p, p.name))
+            continue
+        files = sorted(q for q in p.rglob("*") if q.is_file() and
+                       not any(part.startswith(".") for part in q.relative_to(p).parts))
+        if not files:
+            raise ValueError(f"the folder {p} has no files to grade")
+        found.extend((q, q.relative_to(p).as_posix()) for q in files)
     return found
 
 
@@ -737,14 +882,25 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs must be a positive whole number, got {jobs!r}")
     if lecture is not None:
+        from .registry import exercises
+
         lecture = str(lecture).zfill(2)
+        exercises(lecture)  # an unknown lecture is refused here, not once per submission
     out = Path(out)
     report = Path(report) if report else out.with_suffix(".json")
+    files = _submissions(submissions)
+    for target in (out, report):
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"cannot create the folder {target.parent} for {target.name} "
+                             f"({exc.strerror or type(exc).__name__})") from None
     key = answer_key(lectures_dir)
     if not key and progress:
         print("warning: no instructor lecture notebooks found (pass --lectures): the answer "
               "variables are read from each submission's own check cells", file=sys.stderr)
-    files = _submissions(submissions)
+    labels = {str(p): label for p, label in files}
+    files = [p for p, _ in files]
     python = python or sys.executable
     entries, written = {}, _write(out, report, [])
     running, suspects = set(), {}
@@ -809,6 +965,7 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
         for done, future in enumerate(as_completed(futures), start=1):
             path = futures[future]
             entry = future.result()
+            entry["file"] = labels[path]  # its path inside the folder given
             with lock:
                 if path in suspects:
                     note(entry, suspects.pop(path))
@@ -817,7 +974,7 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
             if progress:
                 score = f"{entry['score']:g}/{entry['max_score']}"
                 why = f" ({entry['reason']})" if entry["reason"] else ""
-                print(f"[{done}/{len(files)}] {Path(path).name}: {score}{why}",
+                print(f"[{done}/{len(files)}] {entry['file']}: {score}{why}",
                       file=sys.stderr, flush=True)
     return ordered()
 
@@ -850,8 +1007,9 @@ def main(argv=None):
                         lectures_dir=args.lectures, cell_timeout=args.cell_timeout,
                         notebook_timeout=args.timeout, progress=not args.quiet,
                         jobs=args.jobs)
-    except (ValueError, TypeError) as exc:
-        parser.error(str(exc))
+    except (ValueError, TypeError, OSError) as exc:  # one line: the usage would bury it
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
+        return 2
     graded = sum(e["status"] == "graded" for e in entries)
     print(f"{len(entries)} submissions, {graded} fully graded; wrote {args.out}",
           file=sys.stderr)
