@@ -251,10 +251,28 @@ def test_bad_expected_or_options_do_not_raise_either():
     for expected in ["x", None, {}, Hostile()]:
         fb = compare(PEND_EOM, expected)
         assert isinstance(fb, Feedback) and fb.passed is False
-    fb = compare(PEND_EOM, PEND_EOM, samples="many")
-    assert fb.status == "invalid" and fb.message.startswith("Your answer could not be checked")
     assert compare(-PEND_EOM, PEND_EOM, what=3).passed is False
-    assert compare(PEND_EOM, PEND_EOM, mistakes=["no"]).status == "invalid"
+
+
+@pytest.mark.parametrize("options, words", [
+    ({"samples": "many"}, "samples must be an integer of at least 1, got 'many'"),
+    ({"samples": 0}, "samples must be an integer of at least 1, got 0"),
+    ({"samples": 1.5}, "samples must be"), ({"samples": True}, "samples must be"),
+    ({"seed": -1}, "seed must be an integer of at least 0"),
+    ({"rtol": -1}, "rtol must be a number between 0 and 0.01, got -1"),
+    ({"rtol": float("nan")}, "rtol must be"), ({"rtol": 10}, "rtol must be"),
+    ({"rtol": "a"}, "rtol must be"),
+    ({"mistakes": ["no"]}, "mistakes must be a dict"),
+    ({"symbols": 5}, "symbols must be a list"), ({"others": "m"}, "others must be a list"),
+])
+def test_a_check_set_up_wrongly_fails_every_answer_and_says_whose_error_it_is(options, words):
+    # the right answer too: the author's error must not look like the student's
+    fb = compare(PEND_EOM, PEND_EOM, **options)
+    assert fb.passed is False and fb.status == "invalid"
+    assert fb.message.startswith("This check is set up wrongly (") and words in fb.message
+    assert "tell the instructor" in fb.message
+    expected_none = compare(PEND_EOM, None)
+    assert expected_none.message.startswith("This check is set up wrongly (")
 
 
 def test_text_inside_a_list_is_not_parsed():

@@ -51,6 +51,7 @@ Example:
 from __future__ import annotations
 
 import html
+import numbers
 import random
 import re
 import time
@@ -646,7 +647,9 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
             among them. Any other symbol that changes the value is reported as unknown.
 
     Returns:
-        a Feedback; never raises.
+        a Feedback; never raises. A check that is set up wrongly (its expected
+        answer, mistakes, rtol, samples, seed or symbols) fails every answer with a
+        message that says so: the exercise author's error is not the student's.
 
     Example:
         >>> import sympy as sp
@@ -656,8 +659,12 @@ def compare(answer, expected, mistakes=None, up_to_sign=False, rtol=1e-8, sample
         True
     """
     try:
+        _check_settings(mistakes, rtol, samples, seed, symbols, others)
         return _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, str(what),
                         symbols, up_to_factor, others)
+    except _Misconfigured as exc:
+        return _fail(f"This check is set up wrongly ({exc}): it cannot judge any answer. "
+                     "Please tell the instructor.", status="invalid", diagnosis="misconfigured")
     except _TooSlow:
         cap = str(what)[:1].upper() + str(what)[1:]
         return _fail(f"{cap} takes too long to evaluate (it uses functions that only sympy's "
@@ -808,18 +815,36 @@ def _factor_words(factor):
     return f"your answer is the right one times {factor}"
 
 
+class _Misconfigured(ValueError):
+    """A check set up wrongly by its author: its every answer fails, saying so."""
+
+
+def _check_settings(mistakes, rtol, samples, seed, symbols, others):
+    """Raise _Misconfigured where a setting of the check (the author's) is wrong."""
+    if isinstance(rtol, bool) or not isinstance(rtol, numbers.Real) or not 0 < rtol < 0.01:
+        # a looser tolerance would pass near misses; NaN or a negative one fails everything
+        raise _Misconfigured(f"rtol must be a number between 0 and 0.01, got {rtol!r}")
+    for name, value, low in (("samples", samples, 1), ("seed", seed, 0)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+            raise _Misconfigured(f"{name} must be an integer of at least {low}, got {value!r}")
+    if mistakes is not None and not isinstance(mistakes, dict):
+        raise _Misconfigured(f"mistakes must be a dict hint -> wrong answer, got "
+                             f"{type(mistakes).__name__}")
+    for name, value in (("symbols", symbols), ("others", others)):
+        if value is not None and not isinstance(value, (list, tuple, set, frozenset)):
+            raise _Misconfigured(f"{name} must be a list of symbols or names, got {value!r}")
+
+
 def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, symbols,
              up_to_factor=False, others=None):
     deadline = time.perf_counter() + TIME_BUDGET
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-        raise TypeError(f"samples must be a positive integer, got {samples!r}")
     Cap = what[:1].upper() + what[1:]
     early = _not_an_answer(answer, Cap)
     if early is not None:
         return early
     exp, problem = _as_sympy(expected, "the expected answer")
     if problem:
-        raise ValueError(problem)
+        raise _Misconfigured(problem)
     exp_symbols, exp_funcs = _unknowns(exp)
     wrong = {}  # the listed mistakes, whose symbols an answer may use too
     for hint, expr in (mistakes or {}).items():
@@ -902,7 +927,8 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     e_vals = points.values(exp)
     if not np.all(np.isfinite(a_vals)):
         return _fail(f"{Cap} gives NaN or infinity at ordinary values of its symbols "
-                     "(a division by zero?).", diagnosis="not finite")
+                     "(a division by zero, or a number too large for floating point?).",
+                     diagnosis="not finite")
     if _close(a_vals, e_vals, rtol):
         return Feedback(True, "Correct.")
     parts = a_vals.shape[1]
