@@ -139,6 +139,13 @@ def test_n_must_be_a_positive_integer(bad):
         rd.models.planar_arm(bad)
 
 
+def test_n_may_be_any_integer_type():
+    # e.g. a numpy integer from `for n in np.arange(1, 4)`
+    assert rd.models.planar_arm(np.int64(2)).mass_matrix == rd.models.planar_arm(2).mass_matrix
+    assert rd.models.arm_tip(np.int64(2)) == rd.models.arm_tip(2)
+    assert rd.models.arm_jacobian(np.int64(2)) == rd.models.arm_jacobian(2)
+
+
 def _at_random_state(exprs, subs_of, rng, n):
     """Evaluate sympy matrices at one random state; subs_of(q, qd, params) gives the mapping."""
     q, qd = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n)

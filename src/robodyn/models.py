@@ -11,6 +11,8 @@ Example:
 
 from __future__ import annotations
 
+import numbers
+
 import sympy as sp
 
 from . import newton_euler
@@ -24,6 +26,16 @@ def _flag(value, name):
     if not isinstance(value, bool):
         raise TypeError(f"{name} must be True or False, got {value!r}")
     return value
+
+
+def _link_count(n):
+    """n as a plain int; any integer type (np.int64 from a numpy loop too), not bool.
+
+    A wrong type ('2', None) is a ValueError too, not a TypeError: one error and one
+    message for every bad n, as the existing tests expect."""
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
+        raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
+    return int(n)
 
 
 def spring_mass(damping=False, forcing=False):
@@ -156,8 +168,7 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
         >>> rd.models.planar_arm(2, friction="both", epsilon=0.01).forces[1]
         -Fc2*tanh(100*Derivative(theta2(t), t)) - d2*Derivative(theta2(t), t)
     """
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
+    n = _link_count(n)
     if friction not in FRICTION_KINDS:
         raise ValueError(f"friction must be one of None, 'viscous', 'coulomb', 'both', "
                          f"got {friction!r}")
@@ -216,8 +227,7 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
 
 
 def _arm_symbols(n):
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise ValueError(f"n must be a positive integer (the number of links), got {n!r}")
+    n = _link_count(n)
     return dynamicsymbols(f"theta1:{n + 1}"), sp.symbols(f"l1:{n + 1}", positive=True)
 
 
