@@ -283,6 +283,45 @@ def test_parameters_argument_checked():
         rd.LagrangianSystem([x], T_X, V_X, parameters="m k")
 
 
+def test_functions_of_time_that_are_not_coordinates():
+    arm = rd.models.planar_arm(2)
+    th1, th2 = arm.coordinates
+    # theta2(t) used to pass as a given function; mass_matrix then blamed the form of T
+    with pytest.raises(ValueError, match=r"^kinetic uses theta2\(t\), which is not among the "
+                                         r"coordinates \[theta1\(t\)\] of the system: add it"):
+        rd.LagrangianSystem([th1], arm.kinetic, arm.potential)
+    y = rd.dynamicsymbols("y")
+    with pytest.raises(ValueError, match=r"^potential uses y\(t\), which is not among"):
+        rd.LagrangianSystem([x], T_X, V_X + k * y ** 2)
+    with pytest.raises(ValueError, match=r"^kinetic uses y\(t\)"):  # through a rate only
+        rd.LagrangianSystem([x], T_X + m * y.diff(t) ** 2, V_X)
+    u = sp.Function("u")(t)
+    with pytest.raises(ValueError, match=r"^forces\[0\] uses u\(t\), which is not among the "
+                                         r"coordinates \[x\(t\)\].*expression in t such as"):
+        rd.LagrangianSystem([x], T_X, V_X, forces=[u])
+    with pytest.raises(ValueError, match=r"involves y, which is not one of the coordinates"):
+        rd.LagrangianSystem([x, rd.dynamicsymbols("z")], T_X, V_X, constraints=[x - y])
+
+
+def test_allowed_functions_of_time():
+    # a prescribed force as an expression in t, and a generic potential V(x) on paper
+    forced = rd.LagrangianSystem([x], T_X, V_X, forces=[sp.sin(t)])
+    tr = rd.simulate(forced, [0.0], [0.0], (0, 0.5), params={"m": 1.0, "k": 1.0})
+    # x'' + x = sin t from rest: x = (sin t - t cos t)/2
+    assert tr.q[-1, 0] == pytest.approx((np.sin(0.5) - 0.5 * np.cos(0.5)) / 2, abs=1e-8)
+    generic = rd.LagrangianSystem([x], T_X, sp.Function("V")(x))
+    assert generic.equations_of_motion[0].has(sp.Function("V"))
+
+
+@pytest.mark.parametrize("where", ["kinetic", "potential"])
+def test_explicit_time_in_the_energies(where):
+    # the numeric model used to fail with "NameError: name 'time' is not defined"
+    T, V = (T_X * (1 + sp.sin(t)), V_X) if where == "kinetic" else (T_X, V_X * (1 + sp.sin(t)))
+    with pytest.raises(ValueError, match=rf"^{where} = .* depends on time t explicitly; "
+                                         r".*belongs in forces"):
+        rd.LagrangianSystem([x], T, V)
+
+
 def test_as_many_constraints_as_coordinates():
     # constraints are supported since lecture 5 (tests/test_constraints.py); one per
     # coordinate would leave nothing to move

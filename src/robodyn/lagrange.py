@@ -22,6 +22,7 @@ Example:
 from __future__ import annotations
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from . import constraints as _constraints
 from ._validate import check_expression
@@ -142,6 +143,7 @@ class LagrangianSystem:
                     raise ValueError(
                         f"forces[{i}] depends on an acceleration ({f}): a generalized force "
                         "may depend on q, q̇ and t; inertia belongs in the kinetic energy")
+        self._check_functions_of_time()
         # holonomic η(q) = 0 and Pfaffian a(q)·q̇ = 0, checked and differentiated in constraints.py
         self.constraints = None if constraints is None else \
             ConstraintSet(self.coordinates, constraints, self.name)
@@ -187,6 +189,39 @@ class LagrangianSystem:
         if len(set(coordinates)) != len(coordinates):
             raise ValueError(f"coordinates has a repeated entry: {list(coordinates)}")
         return list(coordinates)
+
+    def _check_functions_of_time(self):
+        """Refuse functions of t other than the coordinates, and t itself in T or V.
+
+        An undefined u(t) would otherwise pass as a given function: the derivation
+        then misleads and the numeric layer fails deep inside (it cannot print u).
+        Time in the energies is refused as it is for constraints (not supported by
+        the numeric model); a time-varying force such as F0 cos(w t) belongs in forces.
+        """
+        coords = ", ".join(map(str, self.coordinates))
+        named = [("kinetic", self.kinetic), ("potential", self.potential),
+                 *((f"forces[{i}]", f) for i, f in enumerate(self.forces))]
+        to_dummy = {**{d: sp.Dummy() for d in self.velocities},
+                    **{q: sp.Dummy() for q in self.coordinates}}
+        for label, expr in named:
+            # a function of the coordinates alone, such as V(x(t)), stays allowed
+            others = [f for f in expr.atoms(AppliedUndef) if f not in self.coordinates
+                      and t in f.xreplace(to_dummy).free_symbols]
+            if others:
+                bad = sorted(others, key=sp.default_sort_key)[0]
+                instead = "a symbol (a parameter)" if label in ("kinetic", "potential") \
+                    else "a symbol or an expression in t such as sin(t)"
+                raise ValueError(
+                    f"{label} uses {bad}, which is not among the coordinates [{coords}] of "
+                    f"{self.name}: add it to the coordinates, or replace it by {instead}")
+        for label, expr in named[:2]:
+            # velocities and coordinates to dummies first: q(t) and q̇(t) contain t too
+            plain = expr.xreplace({d: sp.Dummy() for d in expr.atoms(sp.Derivative)})
+            if t in plain.xreplace(to_dummy).free_symbols:
+                raise ValueError(
+                    f"{label} = {expr} depends on time t explicitly; energies that change "
+                    "with time are not supported: a time-varying applied force belongs in "
+                    "forces, e.g. forces=[F0*cos(w*t)]")
 
     def _check_potential_is_positional(self):
         rates = [d for d in self.potential.atoms(sp.Derivative)]
