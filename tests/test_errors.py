@@ -283,6 +283,19 @@ def test_parameters_argument_checked():
         rd.LagrangianSystem([x], T_X, V_X, parameters="m k")
 
 
+def test_parameters_keys_must_be_the_symbol_names():
+    # the keys used to be ignored: {'mass': m} gave sys.parameters {'m': m}
+    with pytest.raises(ValueError, match=r"^parameters has the key 'mass' for the symbol m: "
+                                         r"each key must be its symbol's name \('m'\)"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters={"mass": m, "k": k})
+    with pytest.raises(ValueError, match=r"^parameters lists the name 'm' twice"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=[m, k, m])
+    with pytest.raises(ValueError, match=r"^parameters lists the name 'm' twice"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=[m, k, sp.Symbol("m")])
+    assert list(rd.LagrangianSystem([x], T_X, V_X, parameters={"k": k, "m": m}).parameters) \
+        == ["k", "m"]
+
+
 def test_functions_of_time_that_are_not_coordinates():
     arm = rd.models.planar_arm(2)
     th1, th2 = arm.coordinates

@@ -246,6 +246,13 @@ class LagrangianSystem:
             symbols = sorted(found, key=lambda s: s.name)
         else:
             if isinstance(parameters, dict):
+                for key, s in parameters.items():
+                    # sys.parameters and params= go by the symbol's name: another key
+                    # would be silently replaced by it
+                    if isinstance(s, sp.Symbol) and key != s.name:
+                        raise ValueError(
+                            f"parameters has the key {key!r} for the symbol {s.name}: each key "
+                            f"must be its symbol's name ({s.name!r})")
                 symbols = list(parameters.values())
             elif isinstance(parameters, (list, tuple)):
                 symbols = list(parameters)
@@ -256,6 +263,11 @@ class LagrangianSystem:
             for s in symbols:
                 if not isinstance(s, sp.Symbol):
                     raise TypeError(f"parameters must hold sympy Symbols, got {s!r}")
+            given = [s.name for s in symbols]
+            twice = sorted({name for name in given if given.count(name) > 1})
+            if twice:
+                raise ValueError(f"parameters lists the name {twice[0]!r} twice: each parameter "
+                                 "must appear once")
             missing = found - set(symbols)
             if missing:
                 names = ", ".join(sorted(s.name for s in missing))
