@@ -369,3 +369,46 @@ def test_numeric_model_checks_its_states(pend):
         num.bias(np.zeros((3, 1)), np.zeros((3, 1)), t=[0.0, 1.0])
     with pytest.raises(TypeError, match=r"^tau must be an array"):
         num.forward_dynamics([0.0], [0.0], "up")
+
+
+# -- closed forms given to LagrangianSystem ---------------------------------------------
+def test_closed_forms_must_agree_with_the_energies():
+    # each used to be taken as given, so the dynamics disagreed with the energy
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 0\] does not agree with the "
+                                         r"energies of the system: it must equal ∂²T"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[2 * m]])
+    with pytest.raises(ValueError, match=r"^\(coriolis_matrix q̇\)\[0\] does not agree"):
+        rd.LagrangianSystem([x], T_X, V_X, coriolis_matrix=[[m * x.diff(t)]])  # no M given
+    with pytest.raises(ValueError, match=r"^gravity_vector\[0\] does not agree"):
+        rd.LagrangianSystem([x], T_X, V_X, gravity_vector=[2 * k * x])
+    arm = rd.models.planar_arm(2)
+    C = arm.coriolis_matrix.copy()
+    C[1, 0] = 0
+    with pytest.raises(ValueError, match=r"^\(coriolis_matrix q̇\)\[1\] does not agree with "
+                                         r"the energies of the system"):
+        rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential,
+                            mass_matrix=arm.mass_matrix, coriolis_matrix=C)
+    M = arm.mass_matrix.copy()
+    M[0, 1] = M[1, 0] = M[0, 1] + arm.parameters["m1"]
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 1\] does not agree"):
+        rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential, mass_matrix=M)
+    # the right ones pass, with or without the others
+    ok = rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential,
+                             coriolis_matrix=arm.coriolis_matrix,
+                             gravity_vector=arm.gravity_vector)
+    assert ok.coriolis_matrix == arm.coriolis_matrix
+
+
+def test_closed_forms_type_and_shape():
+    with pytest.raises(TypeError, match=r"^mass_matrix must be a sympy Matrix or a nested list "
+                                        r"of shape \(1, 1\), got str"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix="M")
+    with pytest.raises(TypeError, match=r"^coriolis_matrix must be a sympy Matrix"):
+        rd.LagrangianSystem([x], T_X, V_X, coriolis_matrix=[[m], [k, m]])
+    with pytest.raises(ValueError, match=r"^mass_matrix must have shape \(1, 1\), got \(1, 2\)"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[m, m]])
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 0\] uses M0, which is neither a "
+                                         r"coordinate nor a parameter"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[sp.Symbol("M0")]])
+    with pytest.raises(ValueError, match=r"^kinetic must be a quadratic form"):
+        rd.LagrangianSystem([x], T_X + m * x.diff(t), V_X, mass_matrix=[[m]])

@@ -21,6 +21,10 @@ Example:
 
 from __future__ import annotations
 
+import cmath
+import math
+import random
+
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
@@ -67,6 +71,64 @@ def _collect_trig(expr):
     expr = sp.expand(expr)
     trig = sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)
     return sp.collect(expr, trig, func=sp.factor_terms) if trig else sp.factor_terms(expr)
+
+
+# analytic functions only: the complex-step derivatives below need them
+_CMATH = {sp.sin: cmath.sin, sp.cos: cmath.cos, sp.tan: cmath.tan, sp.exp: cmath.exp,
+          sp.log: cmath.log, sp.sinh: cmath.sinh, sp.cosh: cmath.cosh, sp.tanh: cmath.tanh,
+          sp.asin: cmath.asin, sp.acos: cmath.acos, sp.atan: cmath.atan}
+
+
+def _uses_of_time(expr, coordinates):
+    """The undefined functions of t in expr other than the coordinates (u(t); V(x(t))
+    is a function of a coordinate and allowed), and whether t appears outside them.
+    One walk over the tree, each shared subexpression once."""
+    others, timed, seen, stack = set(), False, set(), [expr]
+    while stack:
+        node = stack.pop()
+        if node in seen or node in coordinates:
+            continue
+        seen.add(node)
+        if node == t:
+            timed = True
+        elif isinstance(node, sp.Derivative):  # q̇: t is its variable, not explicit time
+            stack.append(node.expr)
+        elif isinstance(node, AppliedUndef) and t in node.args:
+            others.add(node)
+        else:
+            stack.extend(node.args)
+    return others, timed
+
+
+class _Unsupported(Exception):
+    """An expression `_evaluate` cannot evaluate (a non-analytic or unknown function)."""
+
+
+def _evaluate(expr, point, memo):
+    """expr at point (expression -> complex) by walking its tree once; a hundred times
+    faster than xreplace or lambdify on planar_arm(6)'s energies."""
+    if expr in point:
+        return point[expr]
+    if expr in memo:
+        return memo[expr]
+    if expr.is_Number or expr.is_NumberSymbol:
+        value = complex(expr)
+    elif expr.is_Pow and expr.exp.is_Integer:  # exact repeated products for the complex step
+        value = _evaluate(expr.base, point, memo) ** int(expr.exp)
+    else:
+        args = [_evaluate(a, point, memo) for a in expr.args]
+        if expr.is_Add:
+            value = sum(args)
+        elif expr.is_Mul:
+            value = math.prod(args)
+        elif expr.is_Pow:
+            value = args[0] ** args[1]
+        elif type(expr) in _CMATH:
+            value = _CMATH[type(expr)](*args)
+        else:
+            raise _Unsupported(expr)
+    memo[expr] = value
+    return value
 
 
 class LagrangianSystem:
@@ -158,10 +220,10 @@ class LagrangianSystem:
                         ("G", "gravity_vector", gravity_vector, (n, 1)))
         for key, arg, given, shape in closed_forms:
             if given is not None:
-                given = sp.Matrix(given)
-                if given.shape != shape:
-                    raise ValueError(f"{arg} must have shape {shape}, got {given.shape}")
-                self._cache[key] = given
+                self._cache[key] = self._check_closed_form(arg, given, shape)
+        if any(given is not None for _, _, given, _ in closed_forms):
+            self._check_closed_forms_agree(mass_matrix is not None, coriolis_matrix is not None,
+                                           gravity_vector is not None)
         self.rigid_body_torques = None
         if rigid_body_torques is not None:
             given = sp.Matrix(rigid_body_torques)
@@ -201,12 +263,8 @@ class LagrangianSystem:
         coords = ", ".join(map(str, self.coordinates))
         named = [("kinetic", self.kinetic), ("potential", self.potential),
                  *((f"forces[{i}]", f) for i, f in enumerate(self.forces))]
-        to_dummy = {**{d: sp.Dummy() for d in self.velocities},
-                    **{q: sp.Dummy() for q in self.coordinates}}
         for label, expr in named:
-            # a function of the coordinates alone, such as V(x(t)), stays allowed
-            others = [f for f in expr.atoms(AppliedUndef) if f not in self.coordinates
-                      and t in f.xreplace(to_dummy).free_symbols]
+            others, timed = _uses_of_time(expr, set(self.coordinates))
             if others:
                 bad = sorted(others, key=sp.default_sort_key)[0]
                 instead = "a symbol (a parameter)" if label in ("kinetic", "potential") \
@@ -214,10 +272,7 @@ class LagrangianSystem:
                 raise ValueError(
                     f"{label} uses {bad}, which is not among the coordinates [{coords}] of "
                     f"{self.name}: add it to the coordinates, or replace it by {instead}")
-        for label, expr in named[:2]:
-            # velocities and coordinates to dummies first: q(t) and q̇(t) contain t too
-            plain = expr.xreplace({d: sp.Dummy() for d in expr.atoms(sp.Derivative)})
-            if t in plain.xreplace(to_dummy).free_symbols:
+            if timed and label in ("kinetic", "potential"):
                 raise ValueError(
                     f"{label} = {expr} depends on time t explicitly; energies that change "
                     "with time are not supported: a time-varying applied force belongs in "
@@ -274,6 +329,103 @@ class LagrangianSystem:
                 raise ValueError(
                     f"parameters does not list {names}, which the energies or forces use")
         return {s.name: s for s in symbols}
+
+    def _check_closed_form(self, arg, given, shape):
+        """A given M, C or G as a sympy Matrix of the right shape and content."""
+        if not isinstance(given, (list, tuple, sp.MatrixBase)) and not hasattr(given, "__array__"):
+            raise TypeError(f"{arg} must be a sympy Matrix or a nested list of shape {shape}, "
+                            f"got {type(given).__name__}")
+        try:
+            given = sp.Matrix(given)
+        except (TypeError, ValueError, sp.SympifyError):
+            raise TypeError(f"{arg} must be a sympy Matrix or a nested list of shape {shape} "
+                            f"holding expressions, got {given!r}") from None
+        if given.shape != shape:
+            raise ValueError(f"{arg} must have shape {shape}, got {given.shape}")
+        given = given.applyfunc(lambda e: check_expression(e, arg))
+        known = set(self.parameters.values()) | {t}
+        for (i, j), e in zip(((i, j) for i in range(shape[0]) for j in range(shape[1])), given,
+                             strict=True):
+            others = [f for f in e.atoms(AppliedUndef) if f not in self.coordinates]
+            stray = sorted(map(str, others)) or sorted(map(str, e.free_symbols - known))
+            if stray:
+                raise ValueError(f"{arg}[{i}, {j}] uses {stray[0]}, which is neither a "
+                                 f"coordinate nor a parameter of {self.name}")
+        return given
+
+    def _check_closed_forms_agree(self, has_m, has_c, has_g, seed=0):
+        """Refuse a given M, C or G that the energies do not give: M the Hessian of T
+        in q̇, C q̇ the velocity terms d/dt ∂T/∂q̇ - ∂T/∂q (q̈ = 0), G = ∂V/∂q.
+
+        Compared at a random state (which two different expressions do not share),
+        numerically: symbolic derivatives of T alone would cost several times more than
+        building planar_arm(6). T is quadratic in q̇, so its Hessian is exact from
+        values (polarization), and derivatives in q are complex steps.
+        """
+        n, q, v = self.n, self.coordinates, self.velocities
+        rng = random.Random(seed)
+        params = {p: rng.uniform(0.5, 1.5) for p in self.parameters.values()}
+        q0 = [rng.uniform(-1.5, 1.5) for _ in q]
+        v0 = [rng.uniform(-1.5, 1.5) for _ in v]
+        unit = [[float(i == j) for j in range(n)] for i in range(n)]
+
+        def value(expr, qs, vs):
+            point = {**params, t: 0.0, **dict(zip(v, vs)), **dict(zip(q, qs))}
+            return _evaluate(expr, point, {})
+
+        def energy(qs, vs):
+            return value(self.kinetic, qs, vs)
+
+        def step(i, h=1e-30):  # q0 + i h e_i: Im f / h is ∂f/∂q_i to rounding
+            return [x + 1j * h * (j == i) for j, x in enumerate(q0)]
+
+        def plus(a, b):
+            return [x + y for x, y in zip(a, b, strict=True)]
+
+        checks = []  # (label, what it must equal, given, derived)
+        try:
+            if has_m or has_c:
+                T0 = energy(q0, v0)
+                if abs(energy(q0, [2 * x for x in v0]) - 4 * T0) > 1e-9 * (1 + abs(T0)):
+                    raise ValueError(
+                        "kinetic must be a quadratic form ½ q̇ᵀ M q̇ in the velocities (a "
+                        "natural system); it has terms of order 0, 1 or above 2")
+            if has_m:
+                M = self._cache["M"]
+                half = [energy(q0, e) for e in unit]
+                for i in range(n):
+                    for j in range(n):
+                        hess = 2 * half[i] if i == j else \
+                            energy(q0, plus(unit[i], unit[j])) - half[i] - half[j]
+                        checks.append((f"mass_matrix[{i}, {j}]", f"∂²T/∂q̇{i}∂q̇{j}",
+                                       value(M[i, j], q0, v0), hess))
+            if has_c:
+                C = self._cache["C"]  # C q̇ in numbers: the symbolic product costs more
+                h, along = 1e-30, [x + 1e-30j * y for x, y in zip(q0, v0, strict=True)]
+                T_along = energy(along, v0)
+                for i in range(n):
+                    # ∂T/∂q̇_i = T(u + e_i) - T(u) - T(e_i), differentiated along q̇
+                    rate = energy(along, plus(v0, unit[i])) - T_along - energy(along, unit[i])
+                    derived = (rate.imag - energy(step(i, h), v0).imag) / h
+                    checks.append((f"(coriolis_matrix q̇)[{i}]",
+                                   f"d/dt ∂T/∂q̇{i} - ∂T/∂q{i} at q̈ = 0",
+                                   sum(value(C[i, j], q0, v0) * v0[j] for j in range(n)),
+                                   derived))
+            if has_g:
+                G = self._cache["G"]
+                checks += [(f"gravity_vector[{i}]", f"∂V/∂q{i}", value(G[i], q0, v0),
+                            value(self.potential, step(i), v0).imag / 1e-30) for i in range(n)]
+        except (_Unsupported, ZeroDivisionError, ValueError, OverflowError) as error:
+            if isinstance(error, ValueError) and str(error).startswith("kinetic"):
+                raise
+            return  # a function we cannot evaluate, or a pole: nothing to conclude
+        names = ", ".join(str(c.func) for c in q)
+        for label, what, given, derived in checks:
+            if abs(given - derived) > 1e-9 * (1 + abs(given) + abs(derived)):
+                raise ValueError(
+                    f"{label} does not agree with the energies of {self.name}: it must equal "
+                    f"{what} (the coordinates {names} counted from 0), but at a random state it is "
+                    f"{given.real:.6g} against {derived.real:.6g}")
 
     # -- the derivation -------------------------------------------------------
     def _tidy_entry(self, expr):
