@@ -393,12 +393,14 @@ class LagrangianSystem:
             if has_m:
                 M = self._cache["M"]
                 half = [energy(q0, e) for e in unit]
+                hess = {}  # one value per pair: the Hessian is symmetric, M must be too
                 for i in range(n):
                     for j in range(n):
-                        hess = 2 * half[i] if i == j else \
-                            energy(q0, plus(unit[i], unit[j])) - half[i] - half[j]
+                        if (j, i) not in hess:
+                            hess[i, j] = 2 * half[i] if i == j else \
+                                energy(q0, plus(unit[i], unit[j])) - half[i] - half[j]
                         checks.append((f"mass_matrix[{i}, {j}]", f"∂²T/∂q̇{i}∂q̇{j}",
-                                       value(M[i, j], q0, v0), hess))
+                                       value(M[i, j], q0, v0), hess.get((i, j), hess.get((j, i)))))
             if has_c:
                 C = self._cache["C"]  # C q̇ in numbers: the symbolic product costs more
                 h, along = 1e-30, [x + 1e-30j * y for x, y in zip(q0, v0, strict=True)]
