@@ -283,6 +283,58 @@ def test_parameters_argument_checked():
         rd.LagrangianSystem([x], T_X, V_X, parameters="m k")
 
 
+def test_parameters_keys_must_be_the_symbol_names():
+    # the keys used to be ignored: {'mass': m} gave sys.parameters {'m': m}
+    with pytest.raises(ValueError, match=r"^parameters has the key 'mass' for the symbol m: "
+                                         r"each key must be its symbol's name \('m'\)"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters={"mass": m, "k": k})
+    with pytest.raises(ValueError, match=r"^parameters lists the name 'm' twice"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=[m, k, m])
+    with pytest.raises(ValueError, match=r"^parameters lists the name 'm' twice"):
+        rd.LagrangianSystem([x], T_X, V_X, parameters=[m, k, sp.Symbol("m")])
+    assert list(rd.LagrangianSystem([x], T_X, V_X, parameters={"k": k, "m": m}).parameters) \
+        == ["k", "m"]
+
+
+def test_functions_of_time_that_are_not_coordinates():
+    arm = rd.models.planar_arm(2)
+    th1, th2 = arm.coordinates
+    # theta2(t) used to pass as a given function; mass_matrix then blamed the form of T
+    with pytest.raises(ValueError, match=r"^kinetic uses theta2\(t\), which is not among the "
+                                         r"coordinates \[theta1\(t\)\] of the system: add it"):
+        rd.LagrangianSystem([th1], arm.kinetic, arm.potential)
+    y = rd.dynamicsymbols("y")
+    with pytest.raises(ValueError, match=r"^potential uses y\(t\), which is not among"):
+        rd.LagrangianSystem([x], T_X, V_X + k * y ** 2)
+    with pytest.raises(ValueError, match=r"^kinetic uses y\(t\)"):  # through a rate only
+        rd.LagrangianSystem([x], T_X + m * y.diff(t) ** 2, V_X)
+    u = sp.Function("u")(t)
+    with pytest.raises(ValueError, match=r"^forces\[0\] uses u\(t\), which is not among the "
+                                         r"coordinates \[x\(t\)\].*expression in t such as"):
+        rd.LagrangianSystem([x], T_X, V_X, forces=[u])
+    with pytest.raises(ValueError, match=r"involves y, which is not one of the coordinates"):
+        rd.LagrangianSystem([x, rd.dynamicsymbols("z")], T_X, V_X, constraints=[x - y])
+
+
+def test_allowed_functions_of_time():
+    # a prescribed force as an expression in t, and a generic potential V(x) on paper
+    forced = rd.LagrangianSystem([x], T_X, V_X, forces=[sp.sin(t)])
+    tr = rd.simulate(forced, [0.0], [0.0], (0, 0.5), params={"m": 1.0, "k": 1.0})
+    # x'' + x = sin t from rest: x = (sin t - t cos t)/2
+    assert tr.q[-1, 0] == pytest.approx((np.sin(0.5) - 0.5 * np.cos(0.5)) / 2, abs=1e-8)
+    generic = rd.LagrangianSystem([x], T_X, sp.Function("V")(x))
+    assert generic.equations_of_motion[0].has(sp.Function("V"))
+
+
+@pytest.mark.parametrize("where", ["kinetic", "potential"])
+def test_explicit_time_in_the_energies(where):
+    # the numeric model used to fail with "NameError: name 'time' is not defined"
+    T, V = (T_X * (1 + sp.sin(t)), V_X) if where == "kinetic" else (T_X, V_X * (1 + sp.sin(t)))
+    with pytest.raises(ValueError, match=rf"^{where} = .* depends on time t explicitly; "
+                                         r".*belongs in forces"):
+        rd.LagrangianSystem([x], T, V)
+
+
 def test_as_many_constraints_as_coordinates():
     # constraints are supported since lecture 5 (tests/test_constraints.py); one per
     # coordinate would leave nothing to move
@@ -317,3 +369,46 @@ def test_numeric_model_checks_its_states(pend):
         num.bias(np.zeros((3, 1)), np.zeros((3, 1)), t=[0.0, 1.0])
     with pytest.raises(TypeError, match=r"^tau must be an array"):
         num.forward_dynamics([0.0], [0.0], "up")
+
+
+# -- closed forms given to LagrangianSystem ---------------------------------------------
+def test_closed_forms_must_agree_with_the_energies():
+    # each used to be taken as given, so the dynamics disagreed with the energy
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 0\] does not agree with the "
+                                         r"energies of the system: it must equal ∂²T"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[2 * m]])
+    with pytest.raises(ValueError, match=r"^\(coriolis_matrix q̇\)\[0\] does not agree"):
+        rd.LagrangianSystem([x], T_X, V_X, coriolis_matrix=[[m * x.diff(t)]])  # no M given
+    with pytest.raises(ValueError, match=r"^gravity_vector\[0\] does not agree"):
+        rd.LagrangianSystem([x], T_X, V_X, gravity_vector=[2 * k * x])
+    arm = rd.models.planar_arm(2)
+    C = arm.coriolis_matrix.copy()
+    C[1, 0] = 0
+    with pytest.raises(ValueError, match=r"^\(coriolis_matrix q̇\)\[1\] does not agree with "
+                                         r"the energies of the system"):
+        rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential,
+                            mass_matrix=arm.mass_matrix, coriolis_matrix=C)
+    M = arm.mass_matrix.copy()
+    M[0, 1] = M[1, 0] = M[0, 1] + arm.parameters["m1"]
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 1\] does not agree"):
+        rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential, mass_matrix=M)
+    # the right ones pass, with or without the others
+    ok = rd.LagrangianSystem(arm.coordinates, arm.kinetic, arm.potential,
+                             coriolis_matrix=arm.coriolis_matrix,
+                             gravity_vector=arm.gravity_vector)
+    assert ok.coriolis_matrix == arm.coriolis_matrix
+
+
+def test_closed_forms_type_and_shape():
+    with pytest.raises(TypeError, match=r"^mass_matrix must be a sympy Matrix or a nested list "
+                                        r"of shape \(1, 1\), got str"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix="M")
+    with pytest.raises(TypeError, match=r"^coriolis_matrix must be a sympy Matrix"):
+        rd.LagrangianSystem([x], T_X, V_X, coriolis_matrix=[[m], [k, m]])
+    with pytest.raises(ValueError, match=r"^mass_matrix must have shape \(1, 1\), got \(1, 2\)"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[m, m]])
+    with pytest.raises(ValueError, match=r"^mass_matrix\[0, 0\] uses M0, which is neither a "
+                                         r"coordinate nor a parameter"):
+        rd.LagrangianSystem([x], T_X, V_X, mass_matrix=[[sp.Symbol("M0")]])
+    with pytest.raises(ValueError, match=r"^kinetic must be a quadratic form"):
+        rd.LagrangianSystem([x], T_X + m * x.diff(t), V_X, mass_matrix=[[m]])
