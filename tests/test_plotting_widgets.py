@@ -271,7 +271,7 @@ def test_explorer_options(capsys):
     ({"plots": ("q", "torque")}, ValueError, r"^plots has 'torque'; the plots are"),
     ({"t_end": 0}, ValueError, r"^t_end must be positive"),
     ({"t_end": "long"}, TypeError, r"^t_end must be a real number"),
-    ({"q0": [1.0, 2.0]}, ValueError, r"^q0 has 2 entries but the pendulum has 1 coordinates"),
+    ({"q0": [1.0, 2.0]}, ValueError, r"^q0 has 2 entries but the pendulum has 1 coordinate$"),
     ({"qd0": [np.nan]}, ValueError, r"^qd0 contains a NaN"),
 ])
 def test_explorer_rejects_bad_arguments(kwargs, error, text):

@@ -42,20 +42,49 @@ def check_real(value, name):
     return value
 
 
+def plural(n, word, words=None):
+    """'1 number', '2 numbers': a count with its noun in the right number."""
+    return f"{n} {word}" if n == 1 else f"{n} {words or word + 's'}"
+
+
+def check_array(value, name, expected):
+    """Return `value` as a float array, or raise naming `name`: a TypeError unless it is
+    real numbers (None, bool, strings and complex numbers are not), a ValueError if one
+    is NaN or infinite. `expected` says what was wanted, for the message."""
+    try:
+        arr = np.asarray(value)
+    except ValueError:  # a ragged nesting such as [[1], [2, 3]]
+        raise TypeError(f"{name} must be {expected}, got {value!r}") from None
+    wrong = TypeError(f"{name} must be {expected}, got {value!r}")
+    if arr.dtype.kind not in "iuf":
+        # bool would pass as 0/1 and None as NaN: neither is what the student meant
+        if arr.dtype.kind != "O" or any(e is None or isinstance(e, (bool, np.bool_))
+                                        for e in arr.flat):
+            raise wrong
+        try:
+            arr = arr.astype(float)  # e.g. sympy numbers
+        except (TypeError, ValueError):
+            raise wrong from None
+    arr = np.asarray(arr, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        if arr.ndim == 0:
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        where = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+        raise ValueError(f"{name} contains a NaN or infinite value: "
+                         f"{name}[{', '.join(map(str, where))}] = {arr[where]}")
+    return arr
+
+
 def check_state(value, name, n, what):
     """Return `value` as a float array whose last axis has length n (a leading sample axis
     is allowed), or raise naming `name`. `what` describes the system in the message."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of {n} real numbers, got {value!r}") from None
+    arr = check_array(value, name, f"a list of {plural(n, 'real number')}")
     if arr.ndim == 0 and n == 1:
         arr = arr.reshape(1)
-    if arr.ndim not in (1, 2) or arr.shape[-1] != n:
-        got = arr.shape[-1] if arr.ndim in (1, 2) else f"shape {arr.shape}"
-        raise ValueError(f"{name} has {got} entries but {what} has {n} coordinates"
-                         if arr.ndim in (1, 2) else
-                         f"{name} must have shape ({n},) or (samples, {n}), got {got}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} contains a NaN or infinite value: {value!r}")
+    if arr.ndim not in (1, 2):
+        raise ValueError(f"{name} must have shape ({n},) or (samples, {n}), "
+                         f"got shape {arr.shape}")
+    if arr.shape[-1] != n:
+        raise ValueError(f"{name} has {plural(arr.shape[-1], 'entry', 'entries')} "
+                         f"but {what} has {plural(n, 'coordinate')}")
     return arr

@@ -29,7 +29,7 @@ import math
 import numpy as np
 import sympy as sp
 
-from ._validate import check_real, check_state
+from ._validate import check_array, check_real, check_state
 from .lagrange import t
 
 __all__ = ["NumericModel", "NumericConstraints", "bind_parameters"]
@@ -399,7 +399,7 @@ class NumericModel:
         return out, batch, N
 
     def _time(self, time, N):
-        time = np.asarray(time, dtype=float)
+        time = check_array(time, "t", f"a number, or one time per sample ({N})")
         if time.ndim == 0:
             return float(time)
         if time.shape != (N,):
@@ -455,6 +455,10 @@ class NumericModel:
     def inverse_dynamics(self, q, qd, qdd, t=0.0):
         """τ = M(q) q̈ + C(q, q̇) q̇ + G(q) - Q: the actuator forces that produce q̈.
 
+        The unconstrained dynamics: any constraints of the system are ignored (for
+        a constrained system see ``constraints.accelerations`` and
+        ``constraints.multipliers``).
+
         Example:
             >>> import robodyn as rd
             >>> num = rd.models.spring_mass().numeric({'m': 2.0, 'k': 3.0})
@@ -481,6 +485,10 @@ class NumericModel:
 
     def forward_dynamics(self, q, qd, tau=None, t=0.0):
         """q̈ = M⁻¹ (τ + Q - C q̇ - G): the accelerations that the forces τ produce.
+
+        The unconstrained dynamics: any constraints of the system are ignored (a
+        constrained system's q̈ and multipliers λ come from
+        ``constraints.accelerations``; ``constraints.multipliers`` gives λ alone).
 
         Example:
             >>> import robodyn as rd
@@ -542,7 +550,8 @@ class NumericModel:
             return rhs
 
         def forced(time, y):
-            return rhs(time, y, tau_fn(time, y[:n], y[n:]))
+            # copies: a tau_fn that changes q or qd in place must not change the solver's y
+            return rhs(time, y, tau_fn(time, y[:n].copy(), y[n:].copy()))
 
         return forced
 
@@ -664,7 +673,11 @@ class NumericConstraints:
             h = values[nn:nn + n]
             J = values[nn + n:nn + n + mn].reshape(m, n)
             gamma, eta = values[nn + n + mn:nn + n + mn + m], values[nn + n + mn + m:]
-            b[:n] = -h if tau_fn is None else tau_fn(time, y[:n], qd) - h
+            if tau_fn is None:
+                b[:n] = -h
+            else:  # copies: a tau_fn that changes q or qd in place must not change y
+                b[:n] = tau_fn(time, y[:n].copy(), qd.copy())
+                b[:n] -= h
             K[:n, :n] = values[:nn].reshape(n, n)
             K[n:, :n] = J
             K[:n, n:] = -J.T
