@@ -25,7 +25,7 @@ def sim(system, q0=(0.5,), qd0=(0.0,), t_span=(0, 0.1), **kw):
 
 # -- simulate -------------------------------------------------------------------------
 def test_q0_of_the_wrong_length(pend):
-    with pytest.raises(ValueError, match=r"^q0 has 3 entries but the pendulum has 1 coordinates"):
+    with pytest.raises(ValueError, match=r"^q0 has 3 entries but the pendulum has 1 coordinate$"):
         sim(pend, q0=[0.1, 0.2, 0.3])
     with pytest.raises(ValueError, match=r"qd0 has 2 entries but the pendulum has 1"):
         sim(pend, qd0=[0.0, 0.0])
@@ -119,7 +119,7 @@ def test_params_not_a_dict_or_bad_keys(pend):
 
 
 def test_tau_function_returning_the_wrong_length(pend):
-    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 numbers, "
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 number, "
                                          r"returned shape \(2,\)"):
         sim(pend, tau=lambda time, q, qd: [1.0, 2.0])
 
@@ -128,7 +128,7 @@ def test_tau_function_changing_its_length_later(pend):
     def tau(time, q, qd):
         return [0.0] if time < 0.05 else [0.0, 0.0]
 
-    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 numbers, "
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) must return 1 number, "
                                          r"returned shape \(2,\) at t = "):
         sim(pend, tau=tau)
 
@@ -148,10 +148,10 @@ def test_tau_function_with_the_wrong_signature(pend):
 
 
 @pytest.mark.parametrize("tau, error, text", [
-    ([1.0, 2.0], ValueError, r"^tau has 2 entries but the pendulum has 1 coordinates"),
-    ("x", TypeError, r"^tau must be an array of 1 real numbers"),
+    ([1.0, 2.0], ValueError, r"^tau has 2 entries but the pendulum has 1 coordinate$"),
+    ("x", TypeError, r"^tau must be a list of 1 real number, got 'x'"),
     ([np.nan], ValueError, r"^tau contains a NaN"),
-    (np.zeros((3, 1)), ValueError, r"^tau must be 1 numbers or a function"),
+    (np.zeros((3, 1)), ValueError, r"^tau must be 1 number or a function"),
 ])
 def test_constant_tau_that_is_wrong(pend, tau, error, text):
     with pytest.raises(error, match=text):
@@ -305,7 +305,7 @@ def test_non_bool_model_options(make, option, value):
 # -- NumericModel ---------------------------------------------------------------------
 def test_numeric_model_checks_its_states(pend):
     num = pend.numeric(PEND)
-    with pytest.raises(ValueError, match=r"^q has 2 entries but the pendulum has 1 coordinates"):
+    with pytest.raises(ValueError, match=r"^q has 2 entries but the pendulum has 1 coordinate$"):
         num.mass_matrix([0.1, 0.2])
     with pytest.raises(ValueError, match=r"^qd contains a NaN"):
         num.energy([0.1], [np.nan])
@@ -315,5 +315,139 @@ def test_numeric_model_checks_its_states(pend):
         num.inverse_dynamics(np.zeros((3, 1)), np.zeros((4, 1)), [0.0])
     with pytest.raises(ValueError, match=r"^t must be a number or have one entry per sample"):
         num.bias(np.zeros((3, 1)), np.zeros((3, 1)), t=[0.0, 1.0])
-    with pytest.raises(TypeError, match=r"^tau must be an array"):
+    with pytest.raises(TypeError, match=r"^tau must be a list of 1 real number, got .up."):
         num.forward_dynamics([0.0], [0.0], "up")
+
+
+# -- simulate: what tau returns or raises, at any time --------------------------------
+CART = {"m": 1.0, "l": 1.0, "g": 9.81}
+
+
+def nan_after(t_nan, n):
+    return lambda time, q, qd: [np.nan if time > t_nan else 0.0] + [0.0] * (n - 1)
+
+
+@pytest.mark.parametrize("method", ["DOP853", "LSODA", "odeint"])
+@pytest.mark.parametrize("t_nan", [-1.0, 0.5])  # from the start, or later
+def test_tau_returning_nan_is_named_with_its_time(arm, arm_params, method, t_nan):
+    # before: IndexError (sol.t[-1] of an empty solution), scipy's RuntimeError, or
+    # "q contains a NaN" with the whole array
+    when = "0" if t_nan < 0 else r"0\.5"
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) returned a NaN or infinite value "
+                                         rf"\[nan, 0\.0\] at t = {when}"):
+        rd.simulate(arm.system, [0.0, 0.0], [0.0, 0.0], (0, 1), params=arm_params,
+                    tau=nan_after(t_nan, 2), method=method)
+
+
+@pytest.mark.parametrize("t_nan", [-1.0, 0.5])
+def test_tau_returning_nan_on_a_constrained_system_ends(t_nan):
+    # before: the integrator shrank its step for ever
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) returned a NaN or infinite value"):
+        rd.simulate(rd.models.cartesian_pendulum(), [0.0, -1.0], [0.0, 0.0], (0, 1),
+                    params=CART, tau=nan_after(t_nan, 2))
+
+
+@pytest.mark.parametrize("system, q0, params", [
+    ("pendulum", [0.5], PEND), ("cartesian_pendulum", [0.0, -1.0], CART)])
+@pytest.mark.parametrize("method", ["DOP853", "odeint"])
+def test_tau_raising_later_is_reported_as_at_the_start(system, q0, params, method):
+    def tau(time, q, qd):
+        return [1.0 / 0.0 if time > 0.05 else 0.0] + [0.0] * (len(q) - 1)
+
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) raised ZeroDivisionError: float "
+                                         r"division by zero when called at t = 0\.0[5-9]") as info:
+        rd.simulate(getattr(rd.models, system)(), q0, [0.0] * len(q0), (0, 0.1),
+                    params=params, tau=tau, method=method)
+    assert isinstance(info.value.__cause__, ZeroDivisionError)
+
+
+def test_tau_returning_text_later_is_a_type_error(pend):
+    with pytest.raises(TypeError, match=r"^tau\(t, q, qd\) must return numbers, returned "
+                                        r"\['up'\] at t = 0\.0[5-9]"):
+        sim(pend, tau=lambda time, q, qd: ["up"] if time > 0.05 else [0.0])
+
+
+@pytest.mark.parametrize("t_eval, error, text", [
+    ([0.0, np.nan], ValueError, r"^t_eval contains a NaN or infinite value: t_eval\[1\] = nan"),
+    ("abc", TypeError, r"^t_eval must be a 1-D array of increasing times, got 'abc'"),
+])
+def test_t_eval_not_finite_numbers(pend, t_eval, error, text):
+    with pytest.raises(error, match=text):  # before: 1 sample, or numpy's message
+        sim(pend, t_eval=t_eval)
+
+
+m_free = sp.Symbol("m")  # no sign declared: params may bind it to 0 or -1
+
+
+@pytest.mark.parametrize("kinetic, params", [
+    (0 * x, {"k": 1.0}),                                     # before: ZeroDivisionError
+    (m_free * x.diff(t) ** 2 / 2, {"m": 0.0, "k": 1.0}),     # before: ZeroDivisionError
+    (m_free * x.diff(t) ** 2 / 2, {"m": -1.0, "k": 1.0}),    # before: simulated
+    (-m * x.diff(t) ** 2 / 2, {"m": 1.0, "k": 1.0}),         # before: simulated
+])
+def test_mass_matrix_not_positive_definite_at_the_start(kinetic, params):
+    system = rd.LagrangianSystem([x], kinetic, V_X)
+    with pytest.raises(ValueError, match=r"^M\(q0\) of the system is not positive definite "
+                                         r"\(its eigenvalues are \[-?[01]\.0\]\).*kinetic "
+                                         r"energy.*parameters"):
+        rd.simulate(system, [1.0], [0.0], (0, 1), params=params)
+
+
+@pytest.mark.parametrize("method", ["DOP853", "odeint"])
+def test_equations_that_divide_by_zero_later(method):
+    from robodyn.simulate import _integrate
+
+    def rhs(time, y):  # as the generated right-hand side does where det M = 0
+        return [y[1], 1.0 / 0.0 if time > 0.5 else 0.0]
+    with pytest.raises(ValueError, match=r"^the equations of motion of the box could not be "
+                                         r"evaluated near t = (0\.[5-9]\d*|1) \(ZeroDivisionError: "
+                                         r"float division by zero\): M\(q\) became singular"):
+        _integrate(rhs, (0.0, 1.0), np.zeros(2), np.linspace(0, 1, 11), method=method,
+                   rtol=1e-8, atol=1e-10, max_step=np.inf, name="the box")
+
+
+@pytest.mark.parametrize("method", [None, 5, "RK45".lower, int])
+def test_method_that_is_not_a_name_or_a_solver(pend, method):
+    with pytest.raises(TypeError, match=r"^method must be one of 'DOP853', .* or an OdeSolver "
+                                        r"subclass, got "):
+        sim(pend, method=method)
+
+
+def test_method_may_be_an_ode_solver_class(pend):
+    from scipy.integrate import RK45
+
+    a, b = sim(pend, method=RK45), sim(pend, method="RK45")
+    np.testing.assert_array_equal(a.q, b.q)
+
+
+@pytest.mark.parametrize("time, error, text", [
+    (np.nan, ValueError, r"^t must be finite, got nan"),
+    ("a", TypeError, r"^t must be a number, or one time per sample \(1\), got 'a'"),
+    (True, TypeError, r"^t must be a number"),
+])
+def test_numeric_model_time_must_be_a_finite_number(pend, time, error, text):
+    num = pend.numeric(PEND)
+    with pytest.raises(error, match=text):  # before: nan accepted, numpy's message
+        num.inverse_dynamics([0.1], [0.0], [0.0], t=time)
+    with pytest.raises(ValueError, match=r"^t contains a NaN or infinite value: t\[1\] = inf"):
+        num.bias(np.zeros((2, 1)), np.zeros((2, 1)), t=[0.0, np.inf])
+
+
+def test_none_for_a_state_is_named_as_such(pend, arm, arm_params):
+    with pytest.raises(TypeError, match=r"^q0 must be a list of 1 real number, got None$"):
+        sim(pend, q0=None)
+    with pytest.raises(TypeError, match=r"^q must be a list of 2 real numbers, got None$"):
+        arm.system.numeric(arm_params).mass_matrix(None)
+
+
+def test_bool_is_not_a_number(pend, arm, arm_params):
+    with pytest.raises(TypeError, match=r"^q0 must be a list of 1 real number, got \[True\]"):
+        sim(pend, q0=[True])
+    with pytest.raises(TypeError, match=r"^tau must be a list of 1 real number, got True"):
+        sim(pend, tau=True)
+    with pytest.raises(TypeError, match=r"^tau\(t, q, qd\) must return numbers, returned "
+                                        r"\[True\] at t = 0"):
+        sim(pend, tau=lambda time, q, qd: [True])
+    with pytest.raises(TypeError, match=r"^q must be a list of 2 real numbers, got "
+                                        r"\[True, False\]"):
+        arm.system.numeric(arm_params).mass_matrix([True, False])

@@ -297,9 +297,10 @@ def test_odeint_never_asks_beyond_the_span_and_takes_far_apart_samples():
     assert_allclose(far.q, near.q, atol=1e-6)
 
 
-def test_odeint_reports_a_state_that_turned_nan():
-    # within the last step before t = 0.5 (odeint interpolates back from where it stepped)
-    with pytest.raises(RuntimeError, match=r"stopped at t = 0\.[45]\d*: the state became NaN"):
+def test_odeint_reports_a_tau_that_turned_nan():
+    # caught where tau's value is taken, by every method alike (odeint steps past 0.5)
+    with pytest.raises(ValueError, match=r"^tau\(t, q, qd\) returned a NaN or infinite value "
+                                         r"\[nan\] at t = 0\.5"):
         rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 1), params={"m": 1.0, "k": 1.0},
                     tau=lambda t, q, qd: [np.nan if t > 0.5 else 0.0], method="odeint",
                     t_eval=np.linspace(0, 1, 201))
@@ -315,3 +316,26 @@ def test_integrator_options_are_checked(kwargs, message):
     with pytest.raises(ValueError, match=message):
         rd.simulate(rd.models.spring_mass(), [1.0], [0.0], (0, 1),
                     params={"m": 1.0, "k": 1.0}, **kwargs)
+
+
+@pytest.mark.parametrize("system, q0, params", [
+    ("planar_arm", [0.3, -0.2], {"m1": 1.0, "l1": 1.0, "r1": 0.5, "I1": 0.1, "m2": 0.7,
+                                 "l2": 0.8, "r2": 0.4, "I2": 0.05, "g": 9.81}),
+    ("cartesian_pendulum", [np.sin(1.0), -np.cos(1.0)], {"m": 1.0, "l": 1.0, "g": 9.81})])
+@pytest.mark.parametrize("method", ["DOP853", "odeint"])
+def test_tau_changing_its_arguments_in_place_changes_nothing(system, q0, params, method):
+    # tau gets copies of the solver's state (before: views, and q -= q_ref moved the arm)
+    q_ref = np.array([0.1, 0.2])
+
+    def gentle(t, q, qd):
+        return -2.0 * (q - q_ref) - 0.5 * qd
+
+    def in_place(t, q, qd):
+        q -= q_ref
+        qd *= 0.5
+        return -2.0 * q - qd
+    model = getattr(rd.models, system)()
+    a = rd.simulate(model, q0, [0.0, 0.0], (0, 1), params=params, tau=gentle, method=method)
+    b = rd.simulate(model, q0, [0.0, 0.0], (0, 1), params=params, tau=in_place, method=method)
+    for name in ("q", "qd", "qdd", "tau"):
+        assert_allclose(getattr(b, name), getattr(a, name), rtol=0, atol=1e-12)

@@ -10,14 +10,15 @@ Example:
 
 from __future__ import annotations
 
+import math
 import numbers
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import ODEintWarning, odeint, solve_ivp
+from scipy.integrate import ODEintWarning, OdeSolver, odeint, solve_ivp
 
-from ._validate import check_real, check_state
+from ._validate import check_array, check_real, check_state, plural
 from .constraints import ConstraintWarning
 from .lagrange import LagrangianSystem
 from .numeric import NumericModel, _check_baumgarte
@@ -64,28 +65,73 @@ def _tau_function(tau, n, name):
         return tau
     const = check_state(tau, "tau", n, name)
     if const.ndim != 1:
-        raise ValueError(f"tau must be {n} numbers or a function of (t, q, qd), "
+        raise ValueError(f"tau must be {plural(n, 'number')} or a function of (t, q, qd), "
                          f"got shape {const.shape}")
     return lambda time, q, qd: const
 
 
 def _checked_tau(tau_fn, n, t0, q0, qd0):
-    """Call tau once at the start so that a broken function fails here, clearly."""
-    try:
-        value = np.asarray(tau_fn(t0, q0.copy(), qd0.copy()), dtype=float)
-    except Exception as exc:  # the student's function: report, don't bury
-        raise ValueError(f"tau(t, q, qd) raised {type(exc).__name__}: {exc} "
-                         f"when called at t = {t0:g}") from exc
-    if value.shape not in ((n,), ()) or (value.shape == () and n != 1):
-        raise ValueError(f"tau(t, q, qd) must return {n} numbers, returned shape {value.shape}")
-
+    """tau_fn wrapped so that whatever goes wrong in it, at any time, is an error that
+    says what and when; called once at t0 here, so that a broken function fails at once."""
     def wrapped(time, q, qd):
-        value = np.asarray(tau_fn(time, q, qd), dtype=float)
-        if value.size != n:  # it was right at t0 but changed later
-            raise ValueError(f"tau(t, q, qd) must return {n} numbers, returned shape "
-                             f"{value.shape} at t = {time:g}")
-        return value.reshape(n)
+        try:
+            value = np.asarray(tau_fn(time, q, qd))
+        except Exception as exc:  # the student's function: report, don't bury
+            raise ValueError(f"tau(t, q, qd) raised {type(exc).__name__}: {exc} "
+                             f"when called at t = {time:g}") from exc
+        if value.dtype.kind != "f":  # rare: ints are converted, bool or text refused
+            value = _tau_as_floats(value, time)
+        if value.shape != (n,):
+            if value.shape != () or n != 1:
+                raise ValueError(f"tau(t, q, qd) must return {plural(n, 'number')}, "
+                                 f"returned shape {value.shape} at t = {time:g}")
+            value = value.reshape(1)
+        # a list: the right-hand side reads its entries fastest so, and a NaN found here
+        # would otherwise make the integrator shrink its step forever
+        out = value.tolist()
+        if not all(map(math.isfinite, out)):
+            raise ValueError(f"tau(t, q, qd) returned a NaN or infinite value {out} "
+                             f"at t = {time:g}")
+        return out
+
+    wrapped(t0, q0.copy(), qd0.copy())
     return wrapped
+
+
+def _tau_as_floats(value, time):
+    if value.dtype.kind in "iu":
+        return value.astype(float)
+    try:
+        return check_array(value, "tau(t, q, qd)", "numbers")
+    except (TypeError, ValueError):
+        raise TypeError(f"tau(t, q, qd) must return numbers, returned {value.tolist()!r} "
+                        f"at t = {time:g}") from None
+
+
+def _applied(tau_fn, time, q, qd):
+    """tau at every sample: (samples, n). Copies, as in the integration: tau may change
+    q or qd in place, and these are the rows of the trajectory."""
+    if tau_fn is None:
+        return np.zeros_like(q)
+    return np.array([tau_fn(ti, qi.copy(), vi.copy())
+                     for ti, qi, vi in zip(time, q, qd, strict=True)], dtype=float)
+
+
+def _check_mass_matrix(model, q0):
+    """M(q0) must be positive definite (T > 0 for every motion): else q̈ is not determined,
+    and the generated right-hand side would divide by zero or integrate nonsense."""
+    M = model.mass_matrix(q0)
+    try:
+        np.linalg.cholesky(M)  # succeeds exactly for a positive definite M
+        return
+    except np.linalg.LinAlgError:
+        pass
+    eig = np.round(np.linalg.eigvalsh(M), 9).tolist()
+    values = ", ".join(f"{k}={v:g}" for k, v in model.params.items()) or "none"
+    raise ValueError(f"M(q0) of {model.system.name} is not positive definite (its "
+                     f"eigenvalues are {eig}), so the accelerations are not determined: "
+                     "check the kinetic energy, which must be positive for every motion, "
+                     f"and the parameters (a mass or inertia of 0 or less?): {values}")
 
 
 METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "odeint")
@@ -154,7 +200,7 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     if t_eval is None:
         t_eval = np.linspace(t0, t1, max(201, int(round(100 * (t1 - t0))) + 1))
     else:
-        t_eval = np.asarray(t_eval, dtype=float)
+        t_eval = check_array(t_eval, "t_eval", "a 1-D array of increasing times")
         if t_eval.ndim != 1 or t_eval.size == 0:
             raise ValueError(f"t_eval must be a 1-D array of times, got shape {t_eval.shape}")
         if np.any(np.diff(t_eval) <= 0) or t_eval[0] < t0 or t_eval[-1] > t1:
@@ -164,9 +210,14 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
             raise ValueError(f"{label} must be positive, got {value}")
     if isinstance(max_step, bool) or not (isinstance(max_step, numbers.Real) and max_step > 0):
         raise ValueError(f"max_step must be a positive number of seconds, got {max_step!r}")
-    if isinstance(method, str) and method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
-                         f"got {method!r}")
+    if isinstance(method, str):
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
+                             f"got {method!r}")
+    elif not (isinstance(method, type) and issubclass(method, OdeSolver)):
+        raise TypeError(f"method must be one of {', '.join(map(repr, METHODS))} or an "
+                        f"OdeSolver subclass, got {method!r}")
+    _check_mass_matrix(model, q0)
     tau_fn = _tau_function(tau, n, name)
     if tau_fn is not None:
         tau_fn = _checked_tau(tau_fn, n, t0, q0, qd0)
@@ -179,16 +230,11 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
         raise ValueError(f"baumgarte applies to constrained systems only; {name} has no "
                          "constraints")
     sol = _integrate(model.ode_rhs(tau_fn), (t0, t1), np.concatenate([q0, qd0]),
-                     t_eval=t_eval, method=method, rtol=rtol, atol=atol, max_step=max_step)
-    if not sol.success:
-        raise RuntimeError(f"the integration of {name} stopped at t = {sol.t[-1]:g}: "
-                           f"{sol.message}")
+                     t_eval=t_eval, method=method, rtol=rtol, atol=atol, max_step=max_step,
+                     name=name)
     q, qd = sol.y[:n].T.copy(), sol.y[n:].T.copy()
     time = sol.t
-    if tau_fn is None:
-        applied = np.zeros_like(q)
-    else:
-        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd, strict=True)])
+    applied = _applied(tau_fn, time, q, qd)
     qdd = model.forward_dynamics(q, qd, applied, t=time)
     return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
@@ -202,34 +248,68 @@ class _Solution:
     message: str
 
 
-def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
-    """solve_ivp's answer (t, y, success, message), or the same from odeint."""
+def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step, name):
+    """solve_ivp's answer (t, y), or the same from odeint; a failure is an error that says
+    where it happened (the furthest time the equations were evaluated at)."""
+    reached = [t_span[0]]
+
+    def recorded(time, y):  # neither integrator says where it gave up
+        if time > reached[0]:
+            reached[0] = time
+        return fun(time, y)
+    try:
+        sol = _solve(recorded, t_span, y0, t_eval, method, rtol, atol, max_step)
+    except (ZeroDivisionError, ValueError) as exc:
+        # the generated equations divide by det M or, for n > 2, by the square roots
+        # of a Cholesky factorization of M: both fail where M stops being positive definite
+        if isinstance(exc, ValueError) and str(exc) != "math domain error":
+            raise  # tau's own report, say
+        raise ValueError(f"the equations of motion of {name} could not be evaluated near "
+                         f"t = {reached[0]:g} ({type(exc).__name__}: {exc}): M(q) became "
+                         "singular or not positive definite there, or an expression of the "
+                         "model left its domain") from exc
+    except np.linalg.LinAlgError:  # the constrained right-hand side's saddle-point solve
+        raise RuntimeError(f"the constraints of {name} became dependent near t = "
+                           f"{reached[0]:g} (a singular configuration: the multipliers are "
+                           "not determined there), or M(q) singular") from None
+    if not sol.success:
+        stop = reached[0] if sol.t_stop is None else sol.t_stop
+        raise RuntimeError(f"the integration of {name} stopped at t = {stop:g}: "
+                           f"{sol.message}")
+    return sol
+
+
+@dataclass
+class _Solution:
+    t: np.ndarray
+    y: np.ndarray
+    success: bool
+    message: str
+    t_stop: float | None = None  # where it failed, if known better than the last call
+
+
+def _solve(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
     if method != "odeint":
-        return solve_ivp(fun, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                         max_step=max_step)
+        sol = solve_ivp(fun, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                        max_step=max_step)
+        return _Solution(sol.t, sol.y, sol.success, sol.message)
     # odeint reports at the times it is given, starting from the initial one
     times = t_eval if t_eval[0] == t_span[0] else np.concatenate([[t_span[0]], t_eval])
-    reached = [times[0]]
-
-    def recorded(time, y):  # odeint does not say where it gave up: the last time tried
-        reached[0] = max(reached[0], time)
-        return fun(time, y)
     with warnings.catch_warnings():
         # odeint's own warning repeats what the message below says in words
         warnings.filterwarnings("ignore", category=ODEintWarning)
         # tcrit: never step (and call tau) beyond the end; mxstep: samples may lie far
         # apart (t_eval=[0, 20]), and solve_ivp has no limit of steps between them either
-        y, info = odeint(recorded, y0, times, tfirst=True, rtol=rtol, atol=atol,
+        y, info = odeint(fun, y0, times, tfirst=True, rtol=rtol, atol=atol,
                          full_output=True, hmax=0.0 if np.isinf(max_step) else max_step,
                          tcrit=[t_span[1]], mxstep=1_000_000)
     keep = slice(len(times) - len(t_eval), None)
     if info["message"] != "Integration successful.":  # as solve_ivp: where it stopped, and why
-        return _Solution(np.array([reached[0]]), y0[:, None], False, info["message"])
+        return _Solution(times[:0], y0[:, None], False, info["message"])
     finite = np.all(np.isfinite(y), axis=1)
     if not np.all(finite):  # LSODA carries a NaN on without complaint
-        first = int(np.argmin(finite))
-        return _Solution(times[first:first + 1], y0[:, None], False,
-                         "the state became NaN or infinite")
+        return _Solution(times[:0], y0[:, None], False, "the state became NaN or infinite",
+                         t_stop=times[int(np.argmin(finite))])
     return _Solution(times[keep], y[keep].T, True, info["message"])
 
 
@@ -274,27 +354,10 @@ def _simulate_constrained(model, q0, qd0, t_span, t_eval, tau_fn, baumgarte, opt
         baumgarte = DEFAULT_BAUMGARTE
     _check_baumgarte(baumgarte)
     q0, qd0 = _admissible_start(nc, q0, qd0, name)
-    rhs = nc.ode_rhs(tau_fn, baumgarte)
-    reached = [t_span[0]]
-
-    def guarded(time, y):
-        reached[0] = time
-        return rhs(time, y)
-
-    try:
-        sol = _integrate(guarded, t_span, np.concatenate([q0, qd0]), t_eval=t_eval, **options)
-    except np.linalg.LinAlgError:
-        raise RuntimeError(f"the constraints of {name} became dependent near t = "
-                           f"{reached[0]:g} (a singular configuration: the multipliers are "
-                           "not determined there)") from None
-    if not sol.success:
-        raise RuntimeError(f"the integration of {name} stopped at t = {sol.t[-1]:g}: "
-                           f"{sol.message}")
+    sol = _integrate(nc.ode_rhs(tau_fn, baumgarte), t_span, np.concatenate([q0, qd0]),
+                     t_eval=t_eval, name=name, **options)
     q, qd, time = sol.y[:n].T.copy(), sol.y[n:].T.copy(), sol.t
-    if tau_fn is None:
-        applied = np.zeros_like(q)
-    else:
-        applied = np.array([tau_fn(ti, qi, vi) for ti, qi, vi in zip(time, q, qd, strict=True)])
+    applied = _applied(tau_fn, time, q, qd)
     # the multipliers the integration used (with the stabilization terms), so that
     # M q̈ + C q̇ + G = τ + Q + Ψᵀλ holds exactly at every sample
     qdd, lam = nc.accelerations(q, qd, applied, t=time, baumgarte=baumgarte)
