@@ -550,8 +550,10 @@ class NumericModel:
             return rhs
 
         def forced(time, y):
-            # copies: a tau_fn that changes q or qd in place must not change the solver's y
-            return rhs(time, y, tau_fn(time, y[:n].copy(), y[n:].copy()))
+            # a copy: a tau_fn that changes q or qd in place must not change the solver's
+            # y (one copy, viewed twice, costs half of two)
+            state = y.copy()
+            return rhs(time, y, tau_fn(time, state[:n], state[n:]))
 
         return forced
 
@@ -675,8 +677,9 @@ class NumericConstraints:
             gamma, eta = values[nn + n + mn:nn + n + mn + m], values[nn + n + mn + m:]
             if tau_fn is None:
                 b[:n] = -h
-            else:  # copies: a tau_fn that changes q or qd in place must not change y
-                b[:n] = tau_fn(time, y[:n].copy(), qd.copy())
+            else:  # a copy: a tau_fn that changes q or qd in place must not change y
+                state = y.copy()
+                b[:n] = tau_fn(time, state[:n], state[n:])
                 b[:n] -= h
             K[:n, :n] = values[:nn].reshape(n, n)
             K[n:, :n] = J

@@ -153,18 +153,23 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
         t_span: (t0, t1) with t1 > t0.
         params: dict name -> value of every parameter of the system.
         tau: actuator forces, None, n constants, or a function tau(t, q, qd)
-            returning n numbers.
+            returning n numbers (it gets copies of the state; a NaN it returns or
+            an exception it raises, at any time, is a ValueError that says when).
         t_eval: sample times (increasing, inside t_span); by default 100 per
             unit of time, at least 201.
         rtol, atol, method, max_step: passed to scipy's solve_ivp; the
             defaults are accurate (DOP853, 1e-10, 1e-12). method="odeint" takes
             scipy's odeint instead (Fortran LSODA, stepping outside Python: a
-            few times faster where the right-hand side is cheap, as in a widget).
+            few times faster where the right-hand side is cheap, as in a widget);
+            method may also be an OdeSolver subclass, as for solve_ivp.
         baumgarte: constrained systems only: the rates (α, β) in 1/s of
             Baumgarte's stabilization η̈ + 2α η̇ + β² η = 0 (Pfaffian rows:
             ċ + 2α c = 0, c = Ψ q̇); None means DEFAULT_BAUMGARTE = (10, 10),
             (0, 0) the bare acceleration constraint Ψ q̈ + Ψ̇ q̇ = 0, whose
             round-off drift is never corrected.
+
+    M(q0) must be positive definite (the kinetic energy positive for every
+    motion), else this is a ValueError.
 
     A constrained system (made with ``constraints=[...]``) is integrated with
     all its coordinates, the multipliers solved from the acceleration-level
