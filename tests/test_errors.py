@@ -546,3 +546,14 @@ def test_bool_is_not_a_number(pend, arm, arm_params):
     with pytest.raises(TypeError, match=r"^q must be a list of 2 real numbers, got "
                                         r"\[True, False\]"):
         arm.system.numeric(arm_params).mass_matrix([True, False])
+
+
+def test_a_valid_array_is_not_printed_for_a_message_it_does_not_need():
+    # the repr of a 100,000-sample batch costs milliseconds: it is made only on failure
+    from robodyn._validate import check_array
+
+    class Loud(np.ndarray):
+        def __repr__(self):
+            raise AssertionError("repr taken of a valid array")
+
+    assert check_array(np.zeros((5, 2)).view(Loud), "q", "numbers").shape == (5, 2)

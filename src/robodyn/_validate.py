@@ -51,20 +51,22 @@ def check_array(value, name, expected):
     """Return `value` as a float array, or raise naming `name`: a TypeError unless it is
     real numbers (None, bool, strings and complex numbers are not), a ValueError if one
     is NaN or infinite. `expected` says what was wanted, for the message."""
+    def wrong():  # made only on failure: the repr of a large batch costs milliseconds
+        return TypeError(f"{name} must be {expected}, got {value!r}")
+
     try:
         arr = np.asarray(value)
     except ValueError:  # a ragged nesting such as [[1], [2, 3]]
-        raise TypeError(f"{name} must be {expected}, got {value!r}") from None
-    wrong = TypeError(f"{name} must be {expected}, got {value!r}")
+        raise wrong() from None
     if arr.dtype.kind not in "iuf":
         # bool would pass as 0/1 and None as NaN: neither is what the student meant
         if arr.dtype.kind != "O" or any(e is None or isinstance(e, (bool, np.bool_))
                                         for e in arr.flat):
-            raise wrong
+            raise wrong()
         try:
             arr = arr.astype(float)  # e.g. sympy numbers
         except (TypeError, ValueError):
-            raise wrong from None
+            raise wrong() from None
     arr = np.asarray(arr, dtype=float)
     if not np.all(np.isfinite(arr)):
         if arr.ndim == 0:
