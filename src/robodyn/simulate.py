@@ -245,14 +245,6 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
 
 
-@dataclass
-class _Solution:
-    t: np.ndarray
-    y: np.ndarray
-    success: bool
-    message: str
-
-
 def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step, name):
     """solve_ivp's answer (t, y), or the same from odeint; a failure is an error that says
     where it happened (the furthest time the equations were evaluated at)."""
