@@ -557,3 +557,15 @@ def test_a_valid_array_is_not_printed_for_a_message_it_does_not_need():
             raise AssertionError("repr taken of a valid array")
 
     assert check_array(np.zeros((5, 2)).view(Loud), "q", "numbers").shape == (5, 2)
+
+
+def test_forward_dynamics_names_a_singular_mass_matrix_and_where():
+    a, b = rd.dynamicsymbols("a b")
+    # T = (ȧ + ḃ)²/2: M = [[1, 1], [1, 1]] is singular everywhere
+    two = rd.LagrangianSystem([a, b], (a.diff(t) + b.diff(t)) ** 2 / 2, 0, name="the pair")
+    num = two.numeric({})
+    with pytest.raises(ValueError, match=r"^the mass matrix M\(q\) of the pair is singular at "
+                                         r"q = \[0\.5, 0\.0\]: q̈ is not determined"):
+        num.forward_dynamics([0.5, 0.0], [0.0, 0.0])
+    with pytest.raises(ValueError, match=r"is singular at sample 0, q = \[0\.0, 0\.0\]"):
+        num.forward_dynamics(np.zeros((3, 2)), np.zeros((3, 2)))

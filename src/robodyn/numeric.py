@@ -501,7 +501,15 @@ class NumericModel:
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
         M = self._fill(self._eval("M", *q.T), N, (self.n, self.n))
         h = self._fill(self._eval("h", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
-        qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
+        try:
+            qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
+        except np.linalg.LinAlgError:  # numpy does not say where
+            det = np.linalg.det(M)
+            k = int(np.argmin(np.abs(det)))
+            where = f" at sample {k}, q = {q[k].tolist()}" if batch else f" at q = {q[0].tolist()}"
+            raise ValueError(f"the mass matrix M(q) of {self.system.name} is singular{where}: "
+                             "q̈ is not determined there (check the kinetic energy and the "
+                             "parameters)") from None
         return qdd if batch else qdd[0]
 
     def energy(self, q, qd):
