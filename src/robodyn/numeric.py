@@ -30,7 +30,7 @@ import numpy as np
 import sympy as sp
 
 from ._validate import check_array, check_real, check_state
-from .lagrange import t
+from .lagrange import _evaluate, _Unsupported, t
 
 __all__ = ["NumericModel", "NumericConstraints", "bind_parameters"]
 
@@ -189,9 +189,16 @@ def _check_same_torques(name, given, derived, symbols):
     compared at one random point (parameters included), which two different
     expressions do not share."""
     rng = np.random.default_rng(12345)
-    point = {s: sp.Float(rng.uniform(0.5, 1.5)) for s in symbols}
+    point = {s: complex(rng.uniform(0.5, 1.5)) for s in symbols}
+    memo = {}  # the two forms share subexpressions: each is evaluated once
+
+    def value(expr):  # lagrange's tree walker; xreplace where it knows no function
+        try:
+            return _evaluate(expr, point, memo)
+        except _Unsupported:
+            return complex(expr.xreplace({s: sp.Float(v.real) for s, v in point.items()}))
     for i, (a, b) in enumerate(zip(given, derived, strict=True)):
-        x, y = complex(a.xreplace(point)), complex(b.xreplace(point))
+        x, y = value(a), value(b)
         if abs(x - y) > 1e-9 * (1 + abs(y)):
             raise ValueError(f"{name}: rigid_body_torques[{i}] is not (M q̈ + C q̇ + G)[{i}]: "
                              f"at a random state they differ by {(x - y).real:.6g}. "
