@@ -644,13 +644,13 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
     notes = []
     if _changes_checker(nb):
         notes.append("the submission changed the checker (no effect on the grade)")
-    if lecture and _lecture_of(nb) and lecture not in _lecture_of(nb):
-        own = ", ".join(_lecture_of(nb))
+    asked = _lecture_of(nb)  # the lectures whose exercises the notebook asks for
+    if lecture and asked and lecture not in asked:
+        own = ", ".join(asked)
         notes.append(f"this notebook asks for the exercises of lecture {own}, not {lecture}: "
                      "check --lecture")
     if not lecture:
-        found = _lecture_of(nb) or ([Path(path).name[:2]] if Path(path).name[:2].isdigit()
-                                    else [])
+        found = asked or ([Path(path).name[:2]] if Path(path).name[:2].isdigit() else [])
         if len(found) != 1:
             entry["reason"] = ("could not tell which lecture this is (pass --lecture)"
                                if not found else f"asks for several lectures {found} "

@@ -156,7 +156,7 @@ def _general_acceleration_mistakes():
 
 
 def _check_acceleration(answer):
-    m, g, r, _, theta, alpha = _symbols()
+    m, g, r, inertia, theta, alpha = _symbols()
     answer = _plain(answer, alpha=alpha)
     if _has_rates(answer):
         return _invalid("Your answer has θ̇ in it. For a single joint the torque does not "
@@ -181,7 +181,7 @@ def _check_acceleration(answer):
                                "has no lever arm about the pivot, so gravity asks for no "
                                "torque there.", diagnosis="gravity at the bottom")
     return compare(answer, _acceleration_expected(), mistakes=mistakes,
-                   symbols=[m, r, _symbols()[3], alpha], others=[g, theta])
+                   symbols=[m, r, inertia, alpha], others=[g, theta])
 
 
 register(Exercise(
