@@ -164,14 +164,15 @@ class Explorer:
             if p not in _PLOTS:
                 raise ValueError(f"plots has {p!r}; the plots are {sorted(_PLOTS)}")
         self.plots, self.tau = tuple(plots), tau
-        self._slider = _Setting if _static() else W.FloatSlider
+        static = _static()  # one decision for the sliders and the box around them
+        self._slider = _Setting if static else W.FloatSlider
         self.sliders = self._make_sliders(vary)
         self._model = lru_cache(maxsize=32)(
             lambda values: system.numeric(dict(zip(self.params, values, strict=True))))
         for s in self.sliders.values():
             s.observe(lambda change: self.update(), names="value")
         self.output = self.widget = None
-        if not _static():
+        if not static:
             self.output = W.Output()
             self.widget = W.VBox([W.HBox(list(self.sliders.values()),
                                          layout=W.Layout(flex_flow="row wrap")), self.output])
