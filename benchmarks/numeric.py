@@ -165,8 +165,9 @@ def right_hand_sides(arm, p):
         peers["lambdify + cse, math, solved symbolically"] = base.symbolic_rhs()
     peers["lambdify, numpy + numpy.linalg.solve"] = base.numpy_rhs()
     y = np.random.default_rng(2).uniform(-1, 1, 2 * n)
+    reference = num.ode_rhs()(0.0, y)
     for name, rhs in peers.items():
-        assert np.allclose(rhs(0.0, y), num.ode_rhs()(0.0, y), rtol=1e-9), f"{name} differs"
+        assert np.allclose(rhs(0.0, y), reference, rtol=1e-9), f"{name} differs"
     return peers
 
 
