@@ -1,4 +1,8 @@
-"""Exercise checking: answer equivalence, known-mistake hints, the exercise registry.
+"""Exercise checking: answer equivalence, diagnosis of common mistakes, fingerprints,
+the exercise API, the student release and the batch grader.
+
+The exercises themselves are course content, kept beside the lectures
+(``lectures/exercises/lectureNN.py``); see `robodyn.checking.exercise`.
 
 Example:
     >>> import sympy as sp, robodyn as rd
@@ -8,7 +12,7 @@ Example:
 """
 
 from .compare import NOT_ATTEMPTED, Feedback, compare
-from .registry import Exercise, all_exercises, exercises, register
+from .exercise import Choice, ExerciseError, Exercises, Formula, Function, Number, exercises
 
-__all__ = ["Feedback", "compare", "NOT_ATTEMPTED", "Exercise", "exercises", "register",
-           "all_exercises"]
+__all__ = ["Feedback", "compare", "NOT_ATTEMPTED", "Formula", "Number", "Function", "Choice",
+           "Exercises", "ExerciseError", "exercises"]

@@ -62,7 +62,7 @@ import numpy as np
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-__all__ = ["Feedback", "compare", "NOT_ATTEMPTED", "MAX_NODES", "MAX_ENTRIES"]
+__all__ = ["Feedback", "compare", "NOT_ATTEMPTED", "MAX_NODES", "MAX_ENTRIES", "FormulaKey"]
 
 MAX_NODES = 20000
 """Answers with more operations than this (all entries together) are refused as too large."""
@@ -361,9 +361,10 @@ class _Points:
     twins is free of the coordinates: a constant, in the sense of an equation of motion.
     """
 
-    def __init__(self, symbols, funcs, n, seed, deadline, times=()):
+    def __init__(self, symbols, funcs, n, seed, deadline, times=(), ranges=None):
         rng = random.Random(seed)
         self.half, self.n, self.deadline = n, 2 * n, deadline
+        self.ranges = dict(ranges or {})
         self.env = {}
         self.coordinates = set(funcs) | set(times)
         for s in sorted(symbols, key=str):
@@ -374,7 +375,9 @@ class _Points:
                 values[n:] = values[:n]
             self.env[s] = values
         for f in sorted(funcs, key=str):
-            self.env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
+            span = self.ranges.get(str(f.func)) if isinstance(f, AppliedUndef) else None
+            self.env[f] = np.array([rng.uniform(*span) if span else
+                                    rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
                                     for _ in range(self.n)], dtype=complex)
         self.rng = rng
 
@@ -384,7 +387,10 @@ class _Points:
 
     def draw(self, s, rng=None):
         rng = rng or self.rng
-        if not self._signed(s):
+        span = getattr(self, "ranges", {}).get(s.name)
+        if span:
+            values = [rng.uniform(*span) for _ in range(self.n)]
+        elif not self._signed(s):
             values = [rng.uniform(0.6, 2.2) for _ in range(self.n)]
         else:
             values = [rng.choice([-1, 1]) * rng.uniform(0.3, 2.0) for _ in range(self.n)]
@@ -842,192 +848,426 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     early = _not_an_answer(answer, Cap)
     if early is not None:
         return early
-    exp, problem = _as_sympy(expected, "the expected answer")
-    if problem:
-        raise _Misconfigured(problem)
-    exp_symbols, exp_funcs = _unknowns(exp)
-    wrong = {}  # the listed mistakes, whose symbols an answer may use too
-    for hint, expr in (mistakes or {}).items():
-        w, problem = _as_sympy(expr, "a listed mistake")
-        if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
-            w = sp.Matrix([[w]])
-        if problem is None and _shape(w) == _shape(exp):
-            wrong[hint] = w
-    own_symbols, own_funcs = _split_known(symbols)
-    other_symbols, other_funcs = _split_known(others)
-    known = own_symbols | other_symbols
-    other = set().union(*(_unknowns(w)[0] for w in wrong.values())) | known
-    mistake_funcs = set().union(*(_unknowns(w)[1] for w in wrong.values()))
-    mistake_funcs |= own_funcs | other_funcs
-    by_name = {s.name: s for s in other}
-    by_name.update({s.name: s for s in exp_symbols})
-    funcs_by_name = {(str(f.func), f.args): f for f in exp_funcs | mistake_funcs
-                     if isinstance(f, AppliedUndef)}
-    names = set(by_name) | {str(f.func) for f in funcs_by_name.values()}
+    key = FormulaKey.build(expected, mistakes, up_to_sign, rtol, samples, seed, symbols,
+                           up_to_factor, others, deadline=deadline)
+    return key.judge(answer, what, deadline=deadline, prechecked=True)
 
-    ans, problem = _as_sympy(answer, Cap, known=names)
-    if problem:
-        return _fail(problem, status="invalid")
-    if _count_nodes(ans, MAX_NODES) > MAX_NODES:
-        return _fail(f"{Cap} is very large (more than {MAX_NODES} operations). Simplify it "
-                     "(or write it out by hand) before checking.", status="invalid",
-                     diagnosis="too large")
-    # a 1x1 matrix and a scalar are the same answer
-    if _shape(ans) == (1, 1) and _shape(exp) == ():
-        ans = ans[0]
-    if _shape(exp) == (1, 1) and _shape(ans) == ():
-        ans = sp.Matrix([[ans]])
-    if _shape(ans) != _shape(exp):
-        if _shape(ans) != () and _shape(exp) != () and _shape(ans) == _shape(exp)[::-1]:
+
+def _leaf_id(leaf):
+    """A leaf of the points as plain data: ('s', name, assumptions) for a symbol,
+    ('f', name, order) for q(t) and its derivatives (of the time symbol `t`)."""
+    if isinstance(leaf, sp.Symbol):
+        return ["s", leaf.name, {k: v for k, v in leaf.assumptions0.items() if v is not None}]
+    if isinstance(leaf, sp.Derivative):
+        return ["f", str(leaf.expr.func), int(leaf.derivative_count)]
+    return ["f", str(leaf.func), 0]
+
+
+def _leaf_from_id(data, time):
+    kind, name, extra = data
+    if kind == "s":
+        return sp.Symbol(name, **extra)
+    f = sp.Function(name)(time)
+    return f.diff(time, extra) if extra else f
+
+
+class _Lazy:
+    """The generic mistakes of an expected answer, evaluated one by one when first asked
+    for, and kept: (diagnosis, message, values) in the order they are tried."""
+
+    def __init__(self, generator):
+        self._gen, self._done = generator, []
+
+    def __iter__(self):
+        yield from self._done
+        for item in self._gen:
+            self._done.append(item)
+            yield item
+
+    def materialize(self):
+        for _ in self:
+            pass
+        return self._done
+
+
+class FormulaKey:
+    """The expected side of a formula check, as values at random admissible points.
+
+    Built from the expected answer (`build`), it holds everything `judge` needs: the
+    points, the expected values there, the values of the listed and of the usual
+    (generic) mistakes, the shape and the symbols' names. `judge` never looks at a
+    formula of the key, so a key written out as data (`to_data`, the student edition's
+    fingerprint) judges an answer exactly as the key it came from.
+
+    Example:
+        >>> import sympy as sp
+        >>> x = sp.Symbol('x')
+        >>> key = FormulaKey.build(2*x, {}, False, 1e-8, 8, 0, None, False, None)
+        >>> key.judge(x + x).passed, FormulaKey.from_data(key.to_data()).judge(x).passed
+        (True, False)
+    """
+
+    @classmethod
+    def build(cls, expected, mistakes, up_to_sign, rtol, samples, seed, symbols,
+              up_to_factor, others, deadline=None, ranges=None):
+        self = cls()
+        self.deadline = deadline
+        exp, problem = _as_sympy(expected, "the expected answer")
+        if problem:
+            raise _Misconfigured(problem)
+        exp_symbols, exp_funcs = _unknowns(exp)
+        wrong = {}
+        for hint, expr in (mistakes or {}).items():
+            w, problem = _as_sympy(expr, "a listed mistake")
+            if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
+                w = sp.Matrix([[w]])
+            if problem is None and _shape(w) == _shape(exp):
+                wrong[hint] = w
+        own_symbols, own_funcs = _split_known(symbols)
+        other_symbols, other_funcs = _split_known(others)
+        known = own_symbols | other_symbols
+        other = set().union(*(_unknowns(w)[0] for w in wrong.values())) | known
+        mistake_funcs = set().union(*(_unknowns(w)[1] for w in wrong.values()))
+        mistake_funcs |= own_funcs | other_funcs
+        by_name = {s.name: s for s in other}
+        by_name.update({s.name: s for s in exp_symbols})
+        funcs = {f for f in exp_funcs | mistake_funcs if isinstance(f, AppliedUndef)}
+        times = {a for f in funcs for a in f.args if isinstance(a, sp.Symbol)}
+        for s in times:  # the time symbol is a coordinate, not a parameter
+            by_name.setdefault(s.name, s)
+        self.shape = _shape(exp)
+        self.numeric = not (exp_symbols or exp_funcs)
+        self.symbols = {name: by_name[name] for name in sorted(by_name)}
+        self.functions = sorted(funcs, key=str)
+        self.time = next(iter(times)) if len(times) == 1 else sp.Symbol("t")
+        self.up_to_sign, self.up_to_factor, self.rtol, self.seed = (
+            bool(up_to_sign), bool(up_to_factor), float(rtol), int(seed))
+        leaves_funcs = set(exp_funcs) | {f for w in wrong.values() for f in _unknowns(w)[1]}
+        points = _Points(set(self.symbols.values()), leaves_funcs, samples, seed, deadline,
+                         times, ranges=ranges)
+        self.points = points
+        self.listed = _names(exp_symbols | own_symbols, {f for f in exp_funcs | own_funcs
+                                                         if isinstance(f, AppliedUndef)})
+        self.parameters = sorted((s for s in exp_symbols | known if s not in points.coordinates
+                                  and s in points.env), key=str)
+        self.moving = any(c in points.coordinates for c in exp_symbols | exp_funcs)
+        self.e_vals = points.values(exp)
+        if not np.all(np.isfinite(self.e_vals)):
+            raise _Misconfigured("the expected answer is not finite at its own random points")
+        self.wrong = [(hint, points.values(w)) for hint, w in wrong.items()]
+        square = self.shape not in ((), (1, 1)) and exp.rows == exp.cols
+        self.transposed = points.values(exp.T) if square else None
+        self.generic = _Lazy(_generic_mistakes(exp, points, known)) if not self.numeric \
+            else _Lazy(iter(()))
+        return self
+
+    # -- as data (the student edition's fingerprint) ---------------------------------------
+
+    def to_data(self, encode):
+        """The key as JSON-able data; `encode` turns a complex array into data."""
+        points = self.points
+        generic, seen = [], set()
+        for diagnosis, message, values in self.generic:
+            try:
+                if callable(values):
+                    values = values()
+                elif not isinstance(values, np.ndarray):
+                    values = points.fast_values(values)
+            except Exception:  # a candidate that cannot be evaluated is never tried
+                continue
+            if np.all(np.isfinite(values)) and not _close(values, self.e_vals, self.rtol):
+                digest = values.tobytes()
+                if digest in seen:  # the first of equal candidates is the one that answers
+                    continue
+                seen.add(digest)
+                generic.append([diagnosis, message, self._sparse(values, encode)])
+        leaves = [[_leaf_id(leaf), encode(values), leaf in points.coordinates]
+                  for leaf, values in points.env.items()]
+        return {"shape": [int(x) for x in self.shape], "numeric": self.numeric,
+                "symbols": [_leaf_id(s) for s in self.symbols.values()],
+                "functions": [str(f.func) for f in self.functions], "time": self.time.name,
+                "up_to_sign": self.up_to_sign, "up_to_factor": self.up_to_factor,
+                "rtol": self.rtol, "seed": self.seed, "half": points.half,
+                "leaves": leaves, "listed": self.listed,
+                "parameters": [s.name for s in self.parameters], "moving": self.moving,
+                "expected": encode(self.e_vals),
+                "wrong": [[hint, self._sparse(v, encode)] for hint, v in self.wrong],
+                "transposed": None if self.transposed is None else encode(self.transposed),
+                "generic": generic}
+
+    def _sparse(self, values, encode):
+        """A candidate's values as the entries where it differs from the expected ones."""
+        cols = [k for k in range(values.shape[1])
+                if not np.array_equal(values[:, k], self.e_vals[:, k])]
+        return {"cols": cols, "values": encode(values[:, cols])}
+
+    def _dense(self, data, decode):
+        values = self.e_vals.copy()
+        cols = [int(k) for k in data["cols"]]
+        if cols:
+            values[:, cols] = decode(data["values"], values.shape[0])
+        return values
+
+    @classmethod
+    def from_data(cls, data, decode=None):
+        """The key back from `to_data` (KeyError/ValueError/TypeError if it is corrupt)."""
+        decode = decode or _decode_values
+        self = cls()
+        self.deadline = None
+        time_symbol = sp.Symbol(data["time"])
+        self.time = time_symbol
+        self.shape = tuple(int(x) for x in data["shape"])
+        self.numeric = bool(data["numeric"])
+        syms = [_leaf_from_id(d, time_symbol) for d in data["symbols"]]
+        self.symbols = {s.name: s for s in syms}
+        self.functions = [sp.Function(name)(time_symbol) for name in data["functions"]]
+        self.up_to_sign, self.up_to_factor = bool(data["up_to_sign"]), bool(data["up_to_factor"])
+        self.rtol, self.seed = float(data["rtol"]), int(data["seed"])
+        points = _Points.__new__(_Points)
+        points.half = int(data["half"])
+        points.n = 2 * points.half
+        points.deadline = None
+        points.env, points.coordinates = {}, set()
+        for leaf_id, values, moving in data["leaves"]:
+            leaf = _leaf_from_id(leaf_id, time_symbol)
+            points.env[leaf] = decode(values, points.n)
+            if moving:
+                points.coordinates.add(leaf)
+        points.rng = random.Random(self.seed + 3)
+        self.points = points
+        self.listed = str(data["listed"])
+        self.parameters = [self.symbols[name] for name in data["parameters"]]
+        self.moving = bool(data["moving"])
+        self.e_vals = decode(data["expected"], points.n)
+        self.wrong = [(str(h), self._dense(v, decode)) for h, v in data["wrong"]]
+        self.transposed = None if data["transposed"] is None else \
+            decode(data["transposed"], points.n)
+        self.generic = [(str(d), str(m), self._dense(v, decode)) for d, m, v in data["generic"]]
+        return self
+
+    # -- judging an answer -----------------------------------------------------------------
+
+    def judge(self, answer, what="your answer", deadline=None, prechecked=False):
+        """The feedback on `answer`; never raises (see `compare`)."""
+        what = str(what)
+        Cap = what[:1].upper() + what[1:]
+        try:
+            if not prechecked:
+                early = _not_an_answer(answer, Cap)
+                if early is not None:
+                    return early
+            return self._judge(answer, what, Cap, deadline)
+        except _TooSlow:
+            return _fail(f"{Cap} takes too long to evaluate (it uses functions that only "
+                         "sympy's slow numerics know). Write it with elementary functions.",
+                         status="invalid", diagnosis="too slow")
+        except RecursionError:
+            return _fail(f"{Cap} is nested too deeply to check (a function of a function of "
+                         "... hundreds of levels). Simplify it before checking.",
+                         status="invalid", diagnosis="too large")
+        except Exception as exc:  # the checker answers; it does not raise at a student
+            return _fail(f"{Cap} could not be checked ({type(exc).__name__}). Write it as a "
+                         "sympy formula in the exercise's symbols.", status="invalid")
+
+    def _judge(self, answer, what, Cap, deadline):
+        if deadline is None:
+            deadline = time.perf_counter() + TIME_BUDGET
+        points = self.points
+        points.deadline = deadline
+        rtol, shape = self.rtol, self.shape
+        by_name = self.symbols
+        known_funcs = set(self.functions)
+        funcs_by_name = {(str(f.func), f.args): f for f in known_funcs}
+        names = set(by_name) | {str(f.func) for f in known_funcs}
+        ans, problem = _as_sympy(answer, Cap, known=names)
+        if problem:
+            return _fail(problem, status="invalid")
+        if _count_nodes(ans, MAX_NODES) > MAX_NODES:
+            return _fail(f"{Cap} is very large (more than {MAX_NODES} operations). Simplify it "
+                         "(or write it out by hand) before checking.", status="invalid",
+                         diagnosis="too large")
+        if _shape(ans) == (1, 1) and shape == ():
+            ans = ans[0]
+        if shape == (1, 1) and _shape(ans) == ():
+            ans = sp.Matrix([[ans]])
+        if _shape(ans) != shape:
+            if _shape(ans) != () and shape != () and _shape(ans) == shape[::-1]:
+                return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
+                             f"{_describe_shape(shape)} is expected: transpose it.",
+                             diagnosis="transposed shape")
             return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
-                         f"{_describe_shape(_shape(exp))} is expected: transpose it.",
-                         diagnosis="transposed shape")
-        return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
-                     f"{_describe_shape(_shape(exp))} is expected.", diagnosis="wrong shape")
-
-    ans = _normalize(ans, by_name, funcs_by_name)
-    if ans == exp:  # exact and free: nothing to evaluate
-        return Feedback(True, "Correct.")
-    numeric = not (exp_symbols or exp_funcs)  # the exercise asks for a number
-    ans_symbols, ans_funcs = _unknowns(ans)
-    allowed = {by_name[n] for n in by_name}
-    strangers = ans_symbols - allowed
-    known_funcs = {f for f in exp_funcs | mistake_funcs if isinstance(f, AppliedUndef)}
-    strange_funcs = {f for f in ans_funcs - exp_funcs - mistake_funcs
-                     if (f.expr if isinstance(f, sp.Derivative) else f) not in known_funcs}
-    for w in wrong.values():
-        exp_funcs = exp_funcs | _unknowns(w)[1]
-    times = {a for f in exp_funcs | ans_funcs | known_funcs if isinstance(f, AppliedUndef)
-             for a in f.args if isinstance(a, sp.Symbol)}
-    points = _Points(allowed | ans_symbols, exp_funcs | ans_funcs, samples, seed, deadline,
-                     times)
-    listed = _names(exp_symbols | own_symbols, {f for f in _unknowns(exp)[1] | own_funcs
-                                                if isinstance(f, AppliedUndef)})
-
-    a_vals = points.values(ans)
-    if strangers or strange_funcs:
-        # a symbol that cancels (t in sin(t)**2 + cos(t)**2) is no mistake: vary it alone
+                         f"{_describe_shape(shape)} is expected.", diagnosis="wrong shape")
+        ans = _normalize(ans, by_name, funcs_by_name)
+        numeric = self.numeric
+        ans_symbols, ans_funcs = _unknowns(ans)
+        allowed = set(by_name.values())
+        strangers = ans_symbols - allowed
+        strange_funcs = {f for f in ans_funcs
+                         if (f.expr if isinstance(f, sp.Derivative) else f) not in known_funcs}
+        # leaves of the answer that the points lack: a rate the expected answer does not
+        # use (values of their own, varying like a coordinate), unknown symbols, functions
         env = dict(points.env)
-        rng = random.Random(seed + 1)
-        for s in strangers:
-            env[s] = points.draw(s, rng)
-        for f in strange_funcs:
+        rng = random.Random(self.seed + 1)
+        extra = sorted((f for f in ans_funcs if f not in env and f not in strange_funcs),
+                       key=str)
+        for f in extra:
             env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
                                for _ in range(points.n)], dtype=complex)
-        if not (np.all(np.isfinite(a_vals)) and _close(points.values(ans, env), a_vals, 1e-9)):
-            unknown = sorted({s.name for s in strangers} | {
-                str(f.expr if isinstance(f, sp.Derivative) else f) for f in strange_funcs})
-            if numeric:
-                return _fail(f"{Cap} uses {', '.join(unknown)}: this exercise wants a number: "
-                             "put in the given values.", status="invalid",
-                             diagnosis="unknown symbol")
-            return _fail(f"{Cap} uses {', '.join(unknown)}, which this exercise does not know. "
-                         f"The exercise's symbols are {listed}.",
-                         status="invalid", diagnosis="unknown symbol")
-    e_vals = points.values(exp)
-    if not np.all(np.isfinite(a_vals)):
-        return _fail(f"{Cap} gives NaN or infinity at ordinary values of its symbols "
-                     "(a division by zero, or a number too large for floating point?).",
-                     diagnosis="not finite")
-    if _close(a_vals, e_vals, rtol):
-        return Feedback(True, "Correct.")
-    parts = a_vals.shape[1]
-    column = _shape(exp) != () and exp.cols == 1 and exp.rows > 1
-    # the equations of the answer: each row of a column is one; else the whole answer is
-    groups = [[k] for k in range(parts)] if column else [list(range(parts))]
-    moving = any(c in points.coordinates for c in exp_symbols | _unknowns(exp)[1])
+        for s in sorted(strangers, key=str):
+            env[s] = points.draw(s, rng)
+        for f in sorted(strange_funcs, key=str):
+            env[f] = np.array([rng.choice([-1, 1]) * rng.uniform(0.2, 1.6)
+                               for _ in range(points.n)], dtype=complex)
+        a_vals = points.values(ans, env)
+        if strangers or strange_funcs:
+            # a symbol that cancels (t in sin(t)**2 + cos(t)**2) is no mistake: vary it alone
+            env2 = dict(env)
+            rng2 = random.Random(self.seed + 2)
+            for s in sorted(strangers, key=str):
+                env2[s] = points.draw(s, rng2)
+            for f in sorted(strange_funcs, key=str):
+                env2[f] = np.array([rng2.choice([-1, 1]) * rng2.uniform(0.2, 1.6)
+                                    for _ in range(points.n)], dtype=complex)
+            if not (np.all(np.isfinite(a_vals)) and _close(points.values(ans, env2), a_vals,
+                                                            1e-9)):
+                unknown = sorted({s.name for s in strangers} | {
+                    str(f.expr if isinstance(f, sp.Derivative) else f) for f in strange_funcs})
+                if numeric:
+                    return _fail(f"{Cap} uses {', '.join(unknown)}: this exercise wants a "
+                                 "number: put in the given values.", status="invalid",
+                                 diagnosis="unknown symbol")
+                return _fail(f"{Cap} uses {', '.join(unknown)}, which this exercise does not "
+                             f"know. The exercise's symbols are {self.listed}.",
+                             status="invalid", diagnosis="unknown symbol")
+        e_vals = self.e_vals
+        if not np.all(np.isfinite(a_vals)):
+            return _fail(f"{Cap} gives NaN or infinity at ordinary values of its symbols "
+                         "(a division by zero, or a number too large for floating point?).",
+                         diagnosis="not finite")
+        if _close(a_vals, e_vals, rtol):
+            return Feedback(True, "Correct.")
+        parts = a_vals.shape[1]
+        column = shape != () and shape[1] == 1 and shape[0] > 1
+        groups = [[k] for k in range(parts)] if column else [list(range(parts))]
+        moving = self.moving
+        up_to_sign, up_to_factor = self.up_to_sign, self.up_to_factor
 
-    def scaled(values):
-        """Whether the answer is `values` times an accepted factor, equation by equation."""
-        if up_to_factor and moving and _factors(a_vals, values, groups, points.half) is not None:
-            return True
-        return up_to_sign and all(_close(a_vals[:, g], values[:, g], rtol) or _close(
-            a_vals[:, g], -values[:, g], rtol) for g in groups)
+        def scaled(values):
+            """Whether the answer is `values` times an accepted factor, equation by equation."""
+            if up_to_factor and moving and _factors(a_vals, values, groups,
+                                                     points.half) is not None:
+                return True
+            return up_to_sign and all(_close(a_vals[:, g], values[:, g], rtol) or _close(
+                a_vals[:, g], -values[:, g], rtol) for g in groups)
 
-    def matches(values):
-        return _close(a_vals, values, rtol) or scaled(values)
+        def matches(values):
+            return _close(a_vals, values, rtol) or scaled(values)
 
-    parameters = {s for s in exp_symbols | known if s not in points.coordinates
-                  and s in points.env}  # what a constant factor may hold
-    if scaled(e_vals):
-        flipped = [not _close(a_vals[:, g], e_vals[:, g], rtol) for g in groups]
-        if all(_close(a_vals[:, g], -e_vals[:, g], rtol) for g, f in zip(groups, flipped) if f):
-            if len(groups) == 1 or all(flipped):
-                return Feedback(True, "Correct (written with the opposite overall sign, which "
-                                      "is the same equation).")
-            rows = ", ".join(str(k + 1) for k, f in enumerate(flipped) if f)
-            return Feedback(True, f"Correct (row {rows} written with the opposite sign, which "
-                                  "is the same equation).")
-        f = _factors(a_vals, e_vals, [list(range(parts))], points.half)
-        factor = _factor_text(f[:, 0], points, parameters) if f is not None else None
-        words = _factor_words(factor).replace("you ", "") if factor is not None else \
-            "times a constant factor"
-        return Feedback(True, f"Correct ({words}: a constant factor, free of the coordinates "
-                              "and their rates, gives the same equation).")
-    ok = _entry_close(a_vals, e_vals, rtol)
-    if up_to_sign:
-        ok = ok | _entry_close(a_vals, -e_vals, rtol) if column else max(
-            ok, _entry_close(a_vals, -e_vals, rtol), key=np.sum)
-    right = int(np.sum(ok)) if parts > 1 else 0
-    score_text = f" Score: {right}/{parts}." if parts > 1 else ""
+        parameters = self.parameters
+        if scaled(e_vals):
+            flipped = [not _close(a_vals[:, g], e_vals[:, g], rtol) for g in groups]
+            if all(_close(a_vals[:, g], -e_vals[:, g], rtol)
+                   for g, f in zip(groups, flipped) if f):
+                if len(groups) == 1 or all(flipped):
+                    return Feedback(True, "Correct (written with the opposite overall sign, "
+                                          "which is the same equation).")
+                rows = ", ".join(str(k + 1) for k, f in enumerate(flipped) if f)
+                return Feedback(True, f"Correct (row {rows} written with the opposite sign, "
+                                      "which is the same equation).")
+            f = _factors(a_vals, e_vals, [list(range(parts))], points.half)
+            factor = _factor_text(f[:, 0], points, parameters) if f is not None else None
+            words = _factor_words(factor).replace("you ", "") if factor is not None else \
+                "times a constant factor"
+            return Feedback(True, f"Correct ({words}: a constant factor, free of the "
+                                  "coordinates and their rates, gives the same equation).")
+        ok = _entry_close(a_vals, e_vals, rtol)
+        if up_to_sign:
+            ok = ok | _entry_close(a_vals, -e_vals, rtol) if column else max(
+                ok, _entry_close(a_vals, -e_vals, rtol), key=np.sum)
+        right = int(np.sum(ok)) if parts > 1 else 0
+        score_text = f" Score: {right}/{parts}." if parts > 1 else ""
 
-    def fail(message, diagnosis):
-        return Feedback(False, message + score_text, status="incorrect",
-                        score=right / parts if parts > 1 else 0.0, diagnosis=diagnosis)
+        def fail(message, diagnosis):
+            return Feedback(False, message + score_text, status="incorrect",
+                            score=right / parts if parts > 1 else 0.0, diagnosis=diagnosis)
 
-    for hint, w in wrong.items():  # the exercise's own words, as they are
-        if matches(points.values(w)):
-            return Feedback(False, f"Not yet: {hint}", status="incorrect",
-                            score=right / parts if parts > 1 else 0.0, diagnosis=hint)
-    if not numeric and not (ans_symbols or ans_funcs):
-        return fail(f"Not yet: {what} is a number{'s only' if parts > 1 else ''}; the "
-                    f"exercise asks for a formula in {listed}.", "number for a formula")
-    nonzero = np.max(np.abs(e_vals)) > 0
-    if nonzero and _close(a_vals, -e_vals, rtol):
-        return fail("Not yet: the sign of your whole answer is flipped.", "sign")
-    for factor, words in [(2, "twice"), (0.5, "half")]:
-        if nonzero and matches(factor * e_vals):
-            where = "" if numeric else " everywhere"
-            return fail(f"Not yet: {what} is {words} the right value{where} (a missing or "
-                        "extra factor ½?).", "factor 2")
-    if numeric:
-        return _number_fail(a_vals, e_vals, wrong, points, what, fail)
-    if _shape(exp) not in ((), (1, 1)) and exp.rows == exp.cols and matches(
-            points.values(exp.T)):
-        return fail("Not yet: your matrix is the transpose of the right one (rows and "
-                    "columns swapped): row i belongs to joint i, and column j multiplies the "
-                    "j-th rate.", "transposed")
-    for diagnosis, message, values in _generic_mistakes(exp, points, known):
-        if time.perf_counter() > deadline:
-            break
-        try:
-            if callable(values):
-                values = values()
-            elif not isinstance(values, np.ndarray):
-                values = points.fast_values(values)
-        except Exception:  # a candidate that cannot be evaluated quickly is skipped
-            continue
-        if np.all(np.isfinite(values)) and not _close(values, e_vals, rtol) and matches(values):
-            # a generic diagnosis is inferred, not listed: it says so
-            return fail(f"Not yet: {what} differs from the right answer; it looks as if "
-                        f"{message}", diagnosis)
-    whole = _factors(a_vals, e_vals, [list(range(parts))], points.half) if moving else None
-    if whole is not None:
-        factor = _factor_text(whole[:, 0], points, parameters)
-        if factor is not None and up_to_sign and factor.could_extract_minus_sign():
-            factor = -factor  # the sign is free here: only the size is the slip
-        if factor is not None:  # a factor like 1.001 is a near miss, not a slip to name
-            return fail(f"Not yet: {_factor_words(factor)}: the exercise asks for the "
-                        "expression itself, not a multiple of it.", "constant factor")
-    if parts > 1:
-        flip = up_to_sign and np.sum(_entry_close(a_vals, -e_vals, rtol)) > np.sum(
-            _entry_close(a_vals, e_vals, rtol))
-        right, details = _entry_details(a_vals, -e_vals if flip else e_vals, _shape(exp), rtol)
-        bad = parts - right
-        return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
-                    f"{'; '.join(details[:6])}.", "entries")
-    return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
-                "symbols.", None)
+        for hint, w in self.wrong:  # the exercise's own words, as they are
+            if matches(w):
+                return Feedback(False, f"Not yet: {hint}", status="incorrect",
+                                score=right / parts if parts > 1 else 0.0, diagnosis=hint)
+        if not numeric and not (ans_symbols or ans_funcs):
+            return fail(f"Not yet: {what} is a number{'s only' if parts > 1 else ''}; the "
+                        f"exercise asks for a formula in {self.listed}.",
+                        "number for a formula")
+        nonzero = np.max(np.abs(e_vals)) > 0
+        if nonzero and _close(a_vals, -e_vals, rtol):
+            return fail("Not yet: the sign of your whole answer is flipped.", "sign")
+        for factor, words in [(2, "twice"), (0.5, "half")]:
+            if nonzero and matches(factor * e_vals):
+                where = "" if numeric else " everywhere"
+                return fail(f"Not yet: {what} is {words} the right value{where} (a missing or "
+                            "extra factor ½?).", "factor 2")
+        if numeric:
+            return _number_fail(a_vals, e_vals, self.wrong, points, what, fail)
+        if self.transposed is not None and matches(self.transposed):
+            return fail("Not yet: your matrix is the transpose of the right one (rows and "
+                        "columns swapped): row i belongs to joint i, and column j multiplies "
+                        "the j-th rate.", "transposed")
+        for diagnosis, message, values in self.generic:
+            if self.deadline is not None and time.perf_counter() > deadline:
+                break
+            try:
+                if callable(values):
+                    values = values()
+                elif not isinstance(values, np.ndarray):
+                    values = points.fast_values(values)
+            except Exception:  # a candidate that cannot be evaluated quickly is skipped
+                continue
+            if np.all(np.isfinite(values)) and not _close(values, e_vals, rtol) \
+                    and matches(values):
+                # a generic diagnosis is inferred, not listed: it says so
+                return fail(f"Not yet: {what} differs from the right answer; it looks as if "
+                            f"{message}", diagnosis)
+        whole = _factors(a_vals, e_vals, [list(range(parts))], points.half) if moving else None
+        if whole is not None:
+            factor = _factor_text(whole[:, 0], points, parameters)
+            if factor is not None and up_to_sign and factor.could_extract_minus_sign():
+                factor = -factor  # the sign is free here: only the size is the slip
+            if factor is not None:  # a factor like 1.001 is a near miss, not a slip to name
+                return fail(f"Not yet: {_factor_words(factor)}: the exercise asks for the "
+                            "expression itself, not a multiple of it.", "constant factor")
+        if parts > 1:
+            flip = up_to_sign and np.sum(_entry_close(a_vals, -e_vals, rtol)) > np.sum(
+                _entry_close(a_vals, e_vals, rtol))
+            right, details = _entry_details(a_vals, -e_vals if flip else e_vals, shape, rtol)
+            bad = parts - right
+            return fail(f"Not yet: {bad} of {parts} entries differ from the right answer: "
+                        f"{'; '.join(details[:6])}.", "entries")
+        return fail(f"Not yet: {what} differs from the right answer at ordinary values of the "
+                    "symbols.", None)
+
+
+def _encode_values(values):
+    """A complex array as data: base64 of its float64 real (and imaginary) parts."""
+    import base64
+    values = np.asarray(values, dtype=complex)
+    data = {"shape": list(values.shape),
+            "re": base64.b64encode(np.ascontiguousarray(values.real, "<f8").tobytes()).decode()}
+    if np.any(values.imag):
+        data["im"] = base64.b64encode(np.ascontiguousarray(values.imag, "<f8").tobytes()).decode()
+    return data
+
+
+def _decode_values(data, n=None):
+    import base64
+    shape = tuple(int(x) for x in data["shape"])
+    re_part = np.frombuffer(base64.b64decode(data["re"]), dtype="<f8").reshape(shape)
+    out = re_part.astype(complex)
+    if "im" in data:
+        out = out + 1j * np.frombuffer(base64.b64decode(data["im"]), dtype="<f8").reshape(shape)
+    if n is not None and shape[0] != n:
+        raise ValueError(f"values for {n} points expected, got {shape[0]}")
+    return out
 
 
 ROUNDED = 0.01
@@ -1045,8 +1285,8 @@ def _number_fail(a_vals, e_vals, wrong, points, what, fail):
     difference = off(e_vals)
     if difference < ROUNDED:
         return fail(f"Not yet: close ({100 * difference:.2g} % off) {rounded}", "rounded")
-    for hint, w in wrong.items():
-        if off(points.values(w)) < ROUNDED:
+    for hint, w in wrong:
+        if off(w) < ROUNDED:
             return fail(f"Not yet: {hint} (Your number is also rounded: use the value Python "
                         "computes.)", hint)
     if off(-e_vals) < ROUNDED:

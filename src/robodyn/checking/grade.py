@@ -20,8 +20,12 @@ How a submission is graded, and why a submission cannot forge its grade:
 4. The worker (not the kernel) reads that file back *without executing it*: the srepr
    strings are parsed with Python's ``ast`` and rebuilt from a whitelist of sympy classes
    (literal arguments only; no names, attributes or calls outside the whitelist; size
-   limits), then checked with the grader's own exercise registry, which holds the
-   expected answers. Whatever the student's code did to ``rd.checking`` in the kernel
+   limits), then checked against the full answer key: the course's exercise files
+   (``lectures/exercises/lectureNN.py``), compiled in the worker before the notebook runs
+   at fresh random points seeded per submission (the seed is reported in the row). So an
+   answer fitted to the student edition's fingerprint points does not pass. A function
+   answer is called in the kernel at the grader's arguments (which are not secret), and
+   only its values come back. Whatever the student's code did to ``rd.checking`` in the kernel
    (monkeypatching it to always pass, say) has no effect: the kernel only ever hands over
    answer values, and a value earns points only by being right.
 5. The parent writes the CSV and the JSON report again after every submission (atomic
@@ -153,7 +157,7 @@ def answer_key(lectures_dir=None):
 # -- answers as data: the kernel's side (this source is sent to the kernel) -------------------
 
 _DUMP_CELL = r'''
-def __robodyn_grader_dump(path, names):
+def __robodyn_grader_dump(path, names, calls=None):
     import json as _json
     import numbers as _numbers
     import sympy as _sympy
@@ -211,6 +215,22 @@ def __robodyn_grader_dump(path, names):
             return {"kind": "function"}
         return {"kind": "other", "type": type(v).__name__}
 
+    def called(fn, inputs):
+        # a function answer is handed over as its values at the grader's inputs (plain
+        # numbers); the kernel never sees what they are compared with
+        values = []
+        for row in inputs:
+            try:
+                result = fn(*row)
+                if _np is not None:
+                    result = _np.asarray(result, dtype=complex).ravel()
+                    values.append([[float(z.real), float(z.imag)] for z in result[:50]])
+                else:
+                    values.append([[float(result), 0.0]])
+            except BaseException as exc:
+                return {"kind": "function", "error": type(exc).__name__, "at": list(row)}
+        return {"kind": "function", "values": values}
+
     space = globals()
     out = {}
     for name in names:
@@ -218,7 +238,12 @@ def __robodyn_grader_dump(path, names):
             out[name] = {"kind": "missing"}
             continue
         try:
-            out[name] = enc(space[name])
+            value = space[name]
+            if calls and name in calls and callable(value) and not isinstance(
+                    value, (_sympy.Basic, _sympy.MatrixBase)):
+                out[name] = called(value, calls[name])
+            else:
+                out[name] = enc(value)
         except Exception as exc:
             out[name] = {"kind": "other", "type": type(exc).__name__}
     with open(path, "w", encoding="utf-8") as f:
@@ -390,6 +415,15 @@ def decode(data):
         if kind == "dict":
             return {}
         if kind == "function":
+            from .exercise import EvaluatedFunction
+            if "values" in data:
+                import numpy as np
+                values = [np.array([complex(float(re_), float(im)) for re_, im in row])
+                          for row in data["values"][:1000]]
+                return EvaluatedFunction(values=values)
+            if "error" in data:
+                return EvaluatedFunction(error=str(data["error"])[:80],
+                                         at=[float(v) for v in data.get("at", [])][:10])
             return lambda *args, **kwargs: None
     except Exception:
         return _Unreadable("an answer the grader could not read back")
@@ -455,15 +489,20 @@ def _run_worker(spec_path):
 
     spec = json.loads(Path(spec_path).read_text())
     channel = os.fdopen(int(spec["result_fd"]), "w")  # a pipe the kernel does not inherit
-    # the answer key is loaded before any student code runs: a notebook that rewrites the
-    # library's files on disk cannot change what its own answers are checked against
-    from .registry import exercises
+    # the answer key is read and compiled at this submission's fresh points before any
+    # student code runs: a notebook that rewrites files on disk cannot change what its own
+    # answers are checked against
+    from .exercise import ExerciseError, FunctionKey, load_exercises
 
-    registry = vars(exercises(spec["lecture"]))
-    for exercise in registry.values():
-        exercise.expected()
-        if exercise.mistakes:
-            exercise.mistakes()
+    registry = load_exercises(spec["exercise_file"], spec["lecture"])
+    keys, broken = {}, {}
+    for name, exercise in registry.items():
+        try:
+            keys[name] = exercise.compile(spec["seed"])
+        except ExerciseError as exc:
+            broken[name] = str(exc)
+    calls = {spec["key"][name]: key.inputs.tolist() for name, key in keys.items()
+             if isinstance(key, FunctionKey) and name in spec["key"]}
     result = {"errors": [], "reason": "", "feedback": {}}
 
     def tell(message):
@@ -475,7 +514,8 @@ def _run_worker(spec_path):
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
     dump = nbformat.v4.new_code_cell(
-        _DUMP_CELL + f"\n__robodyn_grader_dump({spec['dump']!r}, {spec['variables']!r})\n")
+        _DUMP_CELL + f"\n__robodyn_grader_dump({spec['dump']!r}, {spec['variables']!r}, "
+                     f"{calls!r})\n")
     client = NotebookClient(
         nb, timeout=spec["cell_timeout"], kernel_name="python3", allow_errors=True,
         interrupt_on_timeout=True, record_timing=False,
@@ -548,10 +588,15 @@ def _run_worker(spec_path):
     if not isinstance(answers, dict):
         answers = {}
     result["answers_read"] = bool(answers)
-    # check with the grader's own registry, in this process (never in the kernel)
+    # check with the grader's own key, in this process (never in the kernel)
     for name, variable in spec["key"].items():
-        exercise = registry.get(name)
-        if exercise is None:
+        key = keys.get(name)
+        if name in broken:
+            result["feedback"][name] = {"status": "not graded", "score": 0.0, "passed": False,
+                                        "message": f"the exercise is set up wrongly: "
+                                                   f"{broken[name]}", "variable": variable}
+            continue
+        if key is None:
             continue
         if not answers:
             fb = {"status": "not graded", "score": 0.0, "passed": False,
@@ -560,7 +605,8 @@ def _run_worker(spec_path):
             data = answers.get(variable, {"kind": "missing"})
             if not isinstance(data, dict):
                 data = {"kind": "other", "type": "value"}
-            feedback = exercise.check(decode(data))
+            answer = decode(data)
+            feedback = _check_with(key, answer)
             fb = {"status": feedback.status, "score": float(feedback.score),
                   "passed": bool(feedback.passed), "message": feedback.message}
             if data.get("kind") == "missing":
@@ -569,6 +615,16 @@ def _run_worker(spec_path):
         result["feedback"][name] = fb
     tell({"result": result})
     channel.close()
+
+
+def _check_with(key, answer):
+    """The feedback of a key on a decoded answer; never raises."""
+    from .compare import Feedback
+    from .exercise import _judge, _not_attempted
+
+    if _not_attempted(answer):
+        return Feedback(False, "Not attempted.", status="not attempted")
+    return _judge(key, answer)
 
 
 def _missing(name, variable, errors):
@@ -623,11 +679,27 @@ def _worker_env():
     return dict(os.environ, PYTHONPATH=os.pathsep.join(paths), ROBODYN_STATIC_EXPLORERS="1")
 
 
-def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
+def _course_exercises(lecture, exercises_dir):
+    """{name: exercise} of a lecture, from the course's exercise file (the full key);
+    ValueError with the file's name when it is missing or broken."""
+    from .exercise import ExerciseError, load_exercises
+
+    path = Path(exercises_dir) / f"lecture{lecture}.py"
+    if not path.is_file():
+        raise ValueError(f"no exercise file {path} (the answer key of lecture {lecture}; "
+                         "pass --exercises)")
+    try:
+        return load_exercises(path, lecture)
+    except ExerciseError as exc:
+        raise ValueError(str(exc)) from None
+
+
+def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python, exercises_dir,
+               seed=None):
     """Grade one submission; returns the report entry (a dict). Never raises."""
     import nbformat
 
-    entry = _not_run(path, lecture, "")
+    entry = _not_run(path, lecture, "", exercises_dir)
     if not Path(path).is_file():
         entry["reason"] = "no such file"
         return entry
@@ -658,13 +730,15 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
             return entry
         lecture = found[0]
     entry["lecture"] = lecture
-    from .registry import exercises
-
     try:
-        registry = vars(exercises(lecture))
+        registry = _course_exercises(lecture, exercises_dir)
     except (ValueError, TypeError) as exc:
         entry["reason"] = str(exc)
         return entry
+    # fresh points for every submission, seeded and reported: an answer fitted to the
+    # student edition's fingerprint points does not pass here
+    seed = secrets.randbits(31) if seed is None else int(seed)
+    entry["seed"] = seed
     exercise_key = dict(key.get(lecture, {}))
     for name, variable in _checks_of(nb).items():  # only for exercises the key lacks
         exercise_key.setdefault(name, variable)
@@ -680,6 +754,8 @@ def _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python):
         workdir.mkdir()
         read_end, write_end = os.pipe()
         spec = {"notebook": str(Path(path).resolve()), "lecture": lecture, "key": exercise_key,
+                "exercise_file": str(Path(exercises_dir, f"lecture{lecture}.py").resolve()),
+                "seed": seed,
                 "variables": sorted(set(exercise_key.values())),
                 "cell_timeout": float(cell_timeout), "notebook_timeout": float(notebook_timeout),
                 "workdir": str(workdir), "dump": str(Path(tmp) / f"answers-{tag}.json"),
@@ -772,24 +848,24 @@ STOPPED = ("not graded: the grader's library files were changed during the batch
            "submission that ran before or at the same time)")
 
 
-def _not_run(path, lecture, reason):
+def _not_run(path, lecture, reason, exercises_dir=None):
     """The entry of a submission that is not run (its max_score is its lecture's, if known)."""
     return {"submission": str(path), "file": Path(path).name, "lecture": lecture or "",
             "status": "not graded", "reason": reason, "score": 0.0,
-            "max_score": _max_score(lecture), "exercises": {}, "errors": []}
+            "max_score": _max_score(lecture, exercises_dir), "exercises": {}, "errors": [],
+            "seed": ""}
 
 
-def _max_score(lecture):
-    from .registry import exercises
-
+def _max_score(lecture, exercises_dir):
     try:
-        return len(vars(exercises(lecture))) if lecture else 0
+        return len(_course_exercises(lecture, exercises_dir)) if lecture and exercises_dir \
+            else 0
     except (ValueError, TypeError):
         return 0
 
 
 def _rows(entries):
-    columns = ["file", "lecture", "status", "score", "max_score", "reason", "path"]
+    columns = ["file", "lecture", "status", "score", "max_score", "reason", "seed", "path"]
     exercise_columns = []
     for e in entries:
         for name in e["exercises"]:
@@ -826,14 +902,18 @@ def _write(out, report, entries):
     return written
 
 
-def _library_digest():
-    """A hash of the robodyn package's source files (the grader's code and answer key)."""
+def _library_digest(exercises_dir=None):
+    """A hash of the robodyn package's source files (the grader's code) and of the course's
+    exercise files (the answer key)."""
     import hashlib
 
     digest = hashlib.sha256()
     package = Path(__file__).resolve().parents[1]
-    for path in sorted(package.rglob("*.py")):
-        digest.update(str(path.relative_to(package)).encode())
+    files = [(package, p) for p in sorted(package.rglob("*.py"))]
+    if exercises_dir is not None and Path(exercises_dir).is_dir():
+        files += [(Path(exercises_dir), p) for p in sorted(Path(exercises_dir).glob("*.py"))]
+    for root, path in files:
+        digest.update(str(path.relative_to(root)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
 
@@ -862,12 +942,14 @@ def _submissions(paths):
 
 def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
           cell_timeout=DEFAULT_CELL_TIMEOUT, notebook_timeout=DEFAULT_NOTEBOOK_TIMEOUT,
-          progress=True, python=None, jobs=1):
+          progress=True, python=None, jobs=1, exercises_dir=None, seed=None):
     """Grade notebooks (files or folders of them); write `out` (CSV) and `report` (JSON).
 
     `jobs` submissions run at the same time (each in its own worker and kernel). The
-    files are written afresh after every submission. Returns the report entries, one
-    dict per submission, in the order of the submissions.
+    files are written afresh after every submission. The answers are checked against the
+    course's exercise files (`exercises_dir`, default ``<lectures_dir>/exercises``) at fresh
+    random points, seeded per submission (`seed` fixes them, for a re-run) and reported in
+    the row. Returns the report entries, one dict per submission, in their order.
 
     Example:
         >>> grade(["submissions/"], "grades.csv", lecture="03")   # doctest: +SKIP
@@ -881,11 +963,19 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
             raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs must be a positive whole number, got {jobs!r}")
+    if lectures_dir is None:
+        lectures_dir = _default_lectures_dir()
+    if exercises_dir is None:
+        exercises_dir = Path(lectures_dir) / "exercises" if lectures_dir else Path("exercises")
+    exercises_dir = Path(exercises_dir)
+    if not exercises_dir.is_dir():
+        raise ValueError(f"the folder of exercise files {exercises_dir} does not exist (the "
+                         "course's answer key: pass --exercises or --lectures)")
     if lecture is not None:
-        from .registry import exercises
-
-        lecture = str(lecture).zfill(2)
-        exercises(lecture)  # an unknown lecture is refused here, not once per submission
+        if not str(lecture).strip().isdigit():
+            raise ValueError(f"--lecture must be a number like 3 or 03, got {lecture!r}")
+        lecture = str(int(str(lecture).strip())).zfill(2)
+        _course_exercises(lecture, exercises_dir)  # refused here, not once per submission
     out = Path(out)
     report = Path(report) if report else out.with_suffix(".json")
     files = _submissions(submissions)
@@ -904,7 +994,7 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
     python = python or sys.executable
     entries, written = {}, _write(out, report, [])
     running, suspects = set(), {}
-    library = _library_digest()
+    library = _library_digest(exercises_dir)
     stopped = None
     order = {str(p): k for k, p in enumerate(files)}
 
@@ -921,22 +1011,24 @@ def grade(submissions, out, report=None, lecture=None, lectures_dir=None,
 
         def run(path):
             nonlocal stopped, written
-            if not stopped and _library_digest() != library:
+            if not stopped and _library_digest(exercises_dir) != library:
                 stopped = STOPPED
             if stopped:  # the grader's own files changed: grade nothing more
-                return _not_run(path, lecture, stopped)
+                return _not_run(path, lecture, stopped, exercises_dir)
             running.add(str(path))
             try:
-                entry = _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python)
+                entry = _grade_one(path, lecture, key, cell_timeout, notebook_timeout, python,
+                                   exercises_dir, seed)
             except Exception as exc:  # a defect of the grader: this row says so, the batch goes on
                 entry = _not_run(path, lecture, f"the grader failed on this notebook "
-                                                f"({type(exc).__name__}: {_first_line(exc)})")
+                                                f"({type(exc).__name__}: {_first_line(exc)})",
+                                 exercises_dir)
             finally:
                 with lock:
                     # checked as soon as the submission ends, so with one job at a time
                     # the note goes to the one that did it; with several, to all running
                     others = running - {str(path)}
-                    if _library_digest() != library:
+                    if _library_digest(exercises_dir) != library:
                         stopped = STOPPED
                         for other in running:
                             suspects.setdefault(other, "the grader's library files changed "
@@ -994,6 +1086,10 @@ def main(argv=None):
                                           "each submission's exercises(\"NN\") call)")
     parser.add_argument("--lectures", help="the folder of instructor lecture notebooks the "
                                            "answer key is built from (default: ./lectures)")
+    parser.add_argument("--exercises", help="the folder of the course's exercise files, the "
+                                            "answer key (default: <lectures>/exercises)")
+    parser.add_argument("--seed", type=int, help="the seed of the grader's random points "
+                                                 "(default: fresh for every submission)")
     parser.add_argument("--cell-timeout", type=float, default=DEFAULT_CELL_TIMEOUT,
                         help=f"seconds per cell (default {DEFAULT_CELL_TIMEOUT:g})")
     parser.add_argument("--timeout", type=float, default=DEFAULT_NOTEBOOK_TIMEOUT,
@@ -1006,7 +1102,7 @@ def main(argv=None):
         entries = grade(args.submissions, args.out, report=args.report, lecture=args.lecture,
                         lectures_dir=args.lectures, cell_timeout=args.cell_timeout,
                         notebook_timeout=args.timeout, progress=not args.quiet,
-                        jobs=args.jobs)
+                        jobs=args.jobs, exercises_dir=args.exercises, seed=args.seed)
     except (ValueError, TypeError, OSError) as exc:  # one line: the usage would bury it
         print(f"{parser.prog}: error: {exc}", file=sys.stderr)
         return 2
