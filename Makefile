@@ -3,8 +3,9 @@ VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 BUILD   := _build/html
-# The student build: the lectures released by `python -m robodyn.release` (solutions
-# replaced by placeholders) in a copy of the book's sources, built on their own.
+# The student build: the student repository written by `python -m robodyn.release`
+# (solutions replaced by placeholders, fingerprints in place of the answer key), built on
+# its own.
 STUDENT_SRC := _build/student-src
 STUDENT     := _build/student
 JB      := $(VENV)/bin/jupyter-book build
@@ -27,12 +28,10 @@ book: $(STAMP)
 
 book-student: $(STAMP)
 	rm -rf $(STUDENT_SRC) $(STUDENT)
-	mkdir -p $(STUDENT_SRC)
-	cp -r _toc.yml book $(STUDENT_SRC)/
-	sed -e 's/^title: "\(.*\)"/title: "\1 (student edition)"/' \
+	$(PY) -m robodyn.release . --out $(STUDENT_SRC) --quiet
+	sed -i -e 's/^title: "\(.*\)"/title: "\1 (student edition)"/' \
 	    $(if $(STUDENT_REPO),-e 's|^  url: .*|  url: $(STUDENT_REPO)|') \
-	    _config.yml > $(STUDENT_SRC)/_config.yml
-	$(PY) -m robodyn.release lectures --out $(STUDENT_SRC)/lectures --quiet
+	    $(STUDENT_SRC)/_config.yml
 	$(JB) $(STUDENT_SRC) --path-output $(STUDENT) $(JBFLAGS)
 	@echo
 	@echo "The student edition is built: open $(CURDIR)/$(STUDENT)/_build/html/index.html"

@@ -1,11 +1,13 @@
-"""Write the student copies of lecture notebooks: ``python -m robodyn.release``.
+"""Write the student edition of the course: ``python -m robodyn.release --out student/``.
 
-Cells tagged ``solution`` become ``answer = rd.checking.NOT_ATTEMPTED`` placeholders
-(tagged ``placeholder``), their outputs and those of the check cells after them are
-cleared; everything else is kept. See ``robodyn.checking.release``.
+Run in the course's folder, it writes the whole student repository: the lectures with
+their solution cells replaced by placeholders, a fingerprint of each exercise file in
+place of the answer key, the library, and what the student book is built from. Given a
+folder of notebooks or one notebook, it writes only those. See
+``robodyn.checking.release``.
 
 Example (shell):
-    python -m robodyn.release lectures/ --out _build/student/lectures
+    python -m robodyn.release --out _build/student-src
 """
 
 from __future__ import annotations
@@ -22,10 +24,13 @@ def main(argv=None) -> int:
     """Run the release tool; returns the exit code (0 done, 2 refused)."""
     parser = argparse.ArgumentParser(
         prog="python -m robodyn.release",
-        description="Write student copies of lecture notebooks: solution cells replaced by "
-                    "marked placeholders, their outputs and their check cells' outputs "
-                    "cleared, everything else kept.")
-    parser.add_argument("source", help="a notebook (.ipynb) or a folder of notebooks")
+        description="Write the student edition of the course: the lectures with their "
+                    "solution cells replaced by marked placeholders (their outputs and their "
+                    "check cells' outputs cleared), fingerprints in place of the answer key, "
+                    "the library and the book's sources: a repository ready to push.")
+    parser.add_argument("source", nargs="?", default=".",
+                        help="the course's folder (default: .), or a folder of notebooks, "
+                             "or one notebook")
     parser.add_argument("--out", required=True,
                         help="the folder to write the student copies to (not the input, "
                              "not inside it, not containing it)")
@@ -38,7 +43,7 @@ def main(argv=None) -> int:
         return 2
     if not args.quiet:
         for path in written:
-            print(f"released {path}")
+            print(f"wrote {path}")
     return 0
 
 
