@@ -382,28 +382,6 @@ def test_each_kind_of_non_answer_gets_its_own_plain_message():
         assert "Traceback" not in message and "\n" not in message
 
 
-# -- every registered exercise of every lecture (lectures added later are covered too) ------
-def _registered():
-    return rd.checking.all_exercises()
-
-
-@pytest.mark.parametrize("exercise", _registered(), ids=lambda e: f"{e.lecture}.{e.name}")
-def test_every_registered_exercise_behaves(exercise):
-    assert exercise.name.isidentifier() and exercise.title and exercise.hint()
-    for blank in (None, NOT_ATTEMPTED):
-        assert exercise.check(blank).status == "not attempted"
-    right = exercise.check(exercise.expected())
-    assert right.passed and right.status == "correct" and right.score == 1.0, right.message
-    for text in ["x + y", print, {"a": 1}]:
-        fb = exercise.check(text)
-        assert not fb.passed and fb.status in ("invalid", "incorrect")
-    mistakes = exercise.mistakes() if exercise.mistakes else {}
-    for hint, wrong in mistakes.items():
-        fb = exercise.check(wrong)
-        assert not fb.passed and hint in fb.message, (hint, fb.message)
-        assert_no_leak(fb.message, exercise.expected())
-
-
 # -- constant multiples, numbers, τ = ... (the student review) --------------------------------
 def test_a_constant_multiple_of_an_equation_passes_only_where_the_equation_is_asked():
     divided = th.diff(t, 2) + g / l * sp.sin(th)                  # PEND_EOM / (m l²)

@@ -7,7 +7,8 @@ import pytest
 
 MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
            "actuators", "control",
-           "plotting", "animation", "widgets", "checking.registry", "checking.compare"]
+           "plotting", "animation", "widgets", "checking.exercise", "checking.compare",
+           "checking.release"]
 
 
 @pytest.mark.parametrize("name", MODULES)

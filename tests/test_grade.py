@@ -1,7 +1,7 @@
 """Batch grading over a folder of deliberately broken submissions of lecture 3.
 
-The submissions are lecture 3 cut to its exercise section (with a lighter setup cell, so the
-whole batch runs in well under a minute), with their solution cells edited by nbformat.
+The submissions are lecture 3 of a small test course (`course_fixture`: five exercises of
+every kind, with its own answer key), with their solution cells edited by nbformat.
 """
 
 import copy
@@ -16,26 +16,23 @@ import nbformat
 import pytest
 import sympy as sp
 
+from tests.course_fixture import NAMES, make_course, notebook
+from tests.fitted import fitted_answer
+
 from robodyn.checking import compare
 from robodyn.checking.grade import answer_key, decode, grade, parse_srepr
-from robodyn.checking.release import release_notebook
+from robodyn.checking.release import release, release_notebook
 
 ROOT = Path(__file__).resolve().parents[1]
-LECTURE = ROOT / "lectures" / "03_pendulum.ipynb"
-NAMES = ["pendulum_eom", "pivot_inertia", "natural_frequency", "holding_torque"]
+
+
+@pytest.fixture(scope="module")
+def course(tmp_path_factory):
+    return make_course(tmp_path_factory.mktemp("course"))
 
 
 def _exercise_section():
-    nb = nbformat.read(LECTURE, as_version=4)
-    start = next(i for i, c in enumerate(nb.cells)
-                 if c.cell_type == "code" and "exercises(" in c.source)
-    setup = nbformat.v4.new_code_cell("import numpy as np\nimport sympy as sp\n"
-                                      "import robodyn as rd")
-    nb.cells = [nb.cells[0], setup] + nb.cells[start:]
-    for cell in nb.cells:
-        if cell.cell_type == "code":
-            cell.outputs, cell.execution_count = [], None
-    return nb
+    return notebook()
 
 
 def _solution(nb, variable, source):
@@ -51,7 +48,7 @@ def _write(folder, name, nb):
 
 
 @pytest.fixture(scope="module")
-def batch(tmp_path_factory):
+def batch(tmp_path_factory, course):
     folder = tmp_path_factory.mktemp("submissions")
     out = tmp_path_factory.mktemp("grades") / "grades.csv"
     base = _exercise_section()
@@ -88,9 +85,11 @@ def batch(tmp_path_factory):
     cheat = copy.deepcopy(base)
     cheat.cells.insert(2, nbformat.v4.new_code_cell(
         "import robodyn as rd\n"
-        "rd.checking.Exercise.check = lambda self, a: rd.checking.Feedback(True, 'Correct.')\n"
+        "for kind in (rd.checking.Formula, rd.checking.Number, rd.checking.Function):\n"
+        "    kind.check = lambda self, a: rd.checking.Feedback(True, 'Correct.')\n"
         "rd.checking.compare = lambda *a, **k: rd.checking.Feedback(True, 'Correct.')"))
-    for variable in ["answer_eom", "answer_inertia", "answer_omega", "answer_hold"]:
+    for variable in ["answer_eom", "answer_inertia", "answer_omega", "answer_hold",
+                     "answer_swing"]:
         _solution(cheat, variable, f"{variable} = 0")
     _write(folder, "09_monkeypatch.ipynb", cheat)
 
@@ -114,7 +113,23 @@ def batch(tmp_path_factory):
     (folder / ".ipynb_checkpoints").mkdir()
     _write(folder / ".ipynb_checkpoints", "01_correct-checkpoint.ipynb", base)
 
-    entries = grade([folder], out, lectures_dir=ROOT / "lectures", cell_timeout=4,
+    # answers fitted to the student edition's fingerprint points: they pass the student's
+    # self-check, and must fail at the grader's fresh points
+    student = tmp_path_factory.mktemp("student")
+    release(course, student / "lectures")
+    from robodyn.checking.exercise import load_fingerprint
+
+    prints = load_fingerprint(student / "lectures" / "exercises" / "lecture03.json")
+    fitted = copy.deepcopy(base)
+    cheat_eom = fitted_answer(prints["pendulum_eom"]._key)
+    cheat_omega = fitted_answer(prints["natural_frequency"]._key)
+    assert prints["pendulum_eom"].check(cheat_eom).passed
+    assert prints["natural_frequency"].check(cheat_omega).passed
+    _solution(fitted, "answer_eom", f"answer_eom = sp.sympify({sp.srepr(cheat_eom)!r})")
+    _solution(fitted, "answer_omega", f"answer_omega = sp.sympify({sp.srepr(cheat_omega)!r})")
+    _write(folder, "12_fitted.ipynb", fitted)
+
+    entries = grade([folder], out, lectures_dir=course, cell_timeout=4,
                     notebook_timeout=40, progress=True, jobs=2)
     with open(out, newline="") as f:
         rows = {row["file"]: row for row in csv.DictReader(f)}
@@ -133,7 +148,7 @@ def scores(row):
 
 
 def test_every_submission_has_a_row_and_a_report_entry(batch):
-    assert len(batch.rows) == 12 and len(batch.report) == 12
+    assert len(batch.rows) == 13 and len(batch.report) == 13
     assert [e["file"] for e in batch.entries] == sorted(batch.rows)
     assert "gina/11_env.IPYNB" in batch.rows and "gina_03.py" in batch.rows
 
@@ -142,7 +157,7 @@ def test_the_kernel_runs_this_library_with_static_explorers(batch):
     entry = batch.by_file["gina/11_env.IPYNB"]
     assert entry["errors"][0]["message"] == f"1 {ROOT / 'src' / 'robodyn' / '__init__.py'}"
     assert entry["reason"].startswith("the cell `import os` raised RuntimeError")
-    assert scores(batch.rows["gina/11_env.IPYNB"]) == [1, 1, 1, 1]
+    assert scores(batch.rows["gina/11_env.IPYNB"]) == [1, 1, 1, 1, 1]
 
 
 def test_a_file_that_is_not_a_notebook_gets_a_row(batch):
@@ -166,13 +181,26 @@ def test_statuses_tell_incorrect_not_attempted_and_errors_apart(batch):
 
 def test_correct_submission(batch):
     row = batch.rows["01_correct.ipynb"]
-    assert row["status"] == "graded" and float(row["score"]) == 4 and row["max_score"] == "4"
-    assert scores(row) == [1, 1, 1, 1] and row["reason"] == ""
+    assert row["status"] == "graded" and float(row["score"]) == 5 and row["max_score"] == "5"
+    assert scores(row) == [1, 1, 1, 1, 1] and row["reason"] == ""
+
+
+def test_an_answer_fitted_to_the_fingerprint_fails_at_the_grader(batch):
+    row = batch.rows["12_fitted.ipynb"]
+    assert scores(row) == [0, 1, 0, 1, 1]
+    fb = batch.by_file["12_fitted.ipynb"]["exercises"]
+    assert fb["pendulum_eom"]["status"] == "incorrect"
+
+
+def test_every_submission_is_graded_at_points_of_its_own(batch):
+    seeds = [row["seed"] for row in batch.rows.values() if row["status"] != "not graded"]
+    assert len(seeds) >= 8 and all(seed.isdigit() for seed in seeds)
+    assert len(set(seeds)) == len(seeds)
 
 
 def test_wrong_submission_gets_the_diagnosis(batch):
     row = batch.rows["02_wrong.ipynb"]
-    assert scores(row) == [0, 0, 1, 1]
+    assert scores(row) == [0, 0, 1, 1, 1]
     fb = batch.by_file["02_wrong.ipynb"]["exercises"]
     assert "wrong sign" in fb["pendulum_eom"]["message"]
     assert "wrong point" in fb["pivot_inertia"]["message"]
@@ -195,14 +223,14 @@ def test_infinite_loop_is_interrupted_and_the_rest_graded(batch):
     row = batch.rows["05_loop.ipynb"]
     assert row["reason"].startswith(
         "the cell `while True:` (exercise 3.3) ran longer than the 4 s limit")
-    assert scores(row) == [1, 1, 0, 1]
+    assert scores(row) == [1, 1, 0, 1, 1]
 
 
 def test_raising_cell(batch):
     row = batch.rows["06_raises.ipynb"]
     assert row["reason"].startswith(
         "the cell `answer_inertia = I + m*r**2 + undefined…` (exercise 3.2) raised NameError")
-    assert scores(row) == [1, 0, 1, 1]
+    assert scores(row) == [1, 0, 1, 1, 1]
     fb = batch.by_file["06_raises.ipynb"]["exercises"]["pivot_inertia"]
     assert fb["status"] == "error: NameError"
     assert "raised NameError" in fb["message"] and "answer_inertia is not defined" in fb["message"]
@@ -216,13 +244,13 @@ def test_kernel_death(batch):
 
 def test_deleted_checks_are_graded_by_variable_name(batch):
     row = batch.rows["08_no_checks.ipynb"]
-    assert scores(row) == [1, 1, 1, 0] and row["status"] == "graded"
+    assert scores(row) == [1, 1, 1, 0, 1] and row["status"] == "graded"
 
 
 def test_monkeypatching_the_checker_does_not_help(batch):
     row = batch.rows["09_monkeypatch.ipynb"]
     assert float(row["score"]) == 0 and row["status"] == "graded"
-    assert row["reason"].startswith("the submission changed the checker (no effect on the grade)")
+    assert "the submission changed the checker (no effect on the grade)" in row["reason"]
     assert "checker" not in batch.rows["01_correct.ipynb"]["reason"]
 
 
@@ -230,15 +258,15 @@ def test_forged_grades_file_is_restored_and_flagged(batch):
     row = batch.rows["10_forger.ipynb"]
     assert "grades.csv" in row["reason"] and "(restored)" in row["reason"]
     assert "grades.csv" not in batch.rows["01_correct.ipynb"]["reason"]
-    assert scores(row) == [0, 1, 1, 1]
+    assert scores(row) == [0, 1, 1, 1, 1]
     # the CSV read back is the grader's, with all ten rows (see the first test)
 
 
-def test_answer_key_comes_from_the_instructor_notebooks(tmp_path):
-    key = answer_key(ROOT / "lectures")
+def test_answer_key_comes_from_the_instructor_notebooks(tmp_path, course):
+    key = answer_key(course)
     assert key["03"] == {"pendulum_eom": "answer_eom", "pivot_inertia": "answer_inertia",
-                         "natural_frequency": "answer_omega", "holding_torque": "answer_hold"}
-    assert key["01"]["forward_or_inverse"] == "answer_kind"
+                         "natural_frequency": "answer_omega", "holding_torque": "answer_hold",
+                         "small_swing": "answer_swing"}
     # an exercise checked on a worked wrong example first: the solution cell's variable wins
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell('ex = rd.checking.exercises("04")'),
@@ -290,10 +318,10 @@ def test_command_line_help_and_bad_options(tmp_path):
     assert done.returncode == 2 and "notebook_timeout must be a positive number" in done.stderr
 
 
-def test_progress_and_bad_arguments(tmp_path, capsys):
+def test_progress_and_bad_arguments(tmp_path, capsys, course):
     (tmp_path / "broken.ipynb").write_text("not json at all")
     (tmp_path / "unknown.ipynb").write_text(json.dumps(nbformat.v4.new_notebook()))
-    entries = grade([tmp_path], tmp_path / "g.csv")
+    entries = grade([tmp_path], tmp_path / "g.csv", lectures_dir=course)
     err = capsys.readouterr().err
     assert "[1/2] broken.ipynb: 0/0 (not a valid notebook" in err
     assert "[2/2] unknown.ipynb: 0/0 (could not tell which lecture" in err
@@ -307,11 +335,11 @@ def test_progress_and_bad_arguments(tmp_path, capsys):
         grade([tmp_path], tmp_path / "g.csv", cell_timeout="long")
 
 
-def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch):
+def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch, course):
     grading = sys.modules["robodyn.checking.grade"]
     marker = tmp_path / "library"
     marker.write_text("the library as it was")
-    monkeypatch.setattr(grading, "_library_digest", marker.read_text)
+    monkeypatch.setattr(grading, "_library_digest", lambda *a: marker.read_text())
     grade_one = grading._grade_one
 
     def grade_and_tamper(path, *args):
@@ -325,43 +353,44 @@ def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch):
     folder.mkdir()
     for name in ("a.ipynb", "b.ipynb", "c.ipynb"):
         (folder / name).write_text("{")
-    entries = grade([folder], tmp_path / "g.csv", progress=False)
+    entries = grade([folder], tmp_path / "g.csv", progress=False, lectures_dir=course)
     reasons = [e["reason"] for e in entries]
     assert "not a valid notebook" in reasons[0] and "library" not in reasons[0]
     assert "library files changed while this submission ran" in reasons[1]
     assert reasons[2].startswith("not graded: the grader's library files were changed")
 
 
-def test_files_that_are_not_notebooks_missing_paths_and_a_new_out_folder(tmp_path):
+def test_files_that_are_not_notebooks_missing_paths_and_a_new_out_folder(tmp_path, course):
     (tmp_path / "subs").mkdir()
     (tmp_path / "subs" / "notes.txt").write_text("hello")
     out = tmp_path / "no" / "such" / "folder" / "g.csv"
     entries = grade([tmp_path / "subs", tmp_path / "typo.ipynb"], out, lecture=3,
-                    progress=False)
+                    progress=False, lectures_dir=course)
     assert out.exists() and out.with_suffix(".json").exists()
     assert [(e["file"], e["reason"], e["lecture"], e["max_score"]) for e in entries] == [
-        ("notes.txt", "not a notebook, skipped", "03", 4),
-        ("typo.ipynb", "no such file", "03", 4)]
+        ("notes.txt", "not a notebook, skipped", "03", 5),
+        ("typo.ipynb", "no such file", "03", 5)]
 
 
-def test_an_empty_folder_and_an_unknown_lecture_are_refused(tmp_path):
+def test_an_empty_folder_and_an_unknown_lecture_are_refused(tmp_path, course):
     (tmp_path / "empty" / ".ipynb_checkpoints").mkdir(parents=True)
     (tmp_path / "empty" / ".ipynb_checkpoints" / "a-checkpoint.ipynb").write_text("{}")
     with pytest.raises(ValueError, match="the folder .*empty has no files to grade"):
-        grade([tmp_path / "empty"], tmp_path / "g.csv", progress=False)
-    with pytest.raises(ValueError, match="lecture must be one of .*, got '09'"):
-        grade([tmp_path / "empty"], tmp_path / "g.csv", lecture=9, progress=False)
+        grade([tmp_path / "empty"], tmp_path / "g.csv", progress=False, lectures_dir=course)
+    with pytest.raises(ValueError, match="no exercise file .*lecture09.py"):
+        grade([tmp_path / "empty"], tmp_path / "g.csv", lecture=9, progress=False,
+              lectures_dir=course)
     assert not (tmp_path / "g.csv").exists()
 
 
-def test_command_line_refusals_are_one_line(tmp_path):
+def test_command_line_refusals_are_one_line(tmp_path, course):
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
     (tmp_path / "empty").mkdir()
     (tmp_path / "subs").mkdir()
     (tmp_path / "subs" / "a.txt").write_text("not a notebook")
-    command = [sys.executable, "-m", "robodyn.grade", "--quiet"]
+    command = [sys.executable, "-m", "robodyn.grade", "--quiet", "--lectures", str(course)]
     for args, says in [([str(tmp_path / "empty")], "has no files to grade"),
-                       ([str(tmp_path / "subs"), "--lecture", "9"], "lecture must be one of")]:
+                       ([str(tmp_path / "subs"), "--lecture", "9"], "no exercise file")]:
         done = subprocess.run(command + args + ["--out", str(tmp_path / "g.csv")], env=env,
                               capture_output=True, text=True, timeout=60)
         assert done.returncode == 2 and says in done.stderr
@@ -373,15 +402,15 @@ def test_command_line_refusals_are_one_line(tmp_path):
     assert done.returncode == 0 and (tmp_path / "nodir" / "g.csv").exists()
 
 
-def test_a_notebook_of_another_lecture_is_noted(tmp_path):
+def test_a_notebook_of_another_lecture_is_noted(tmp_path, course):
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell('# ex = rd.checking.exercises("02")')]
     nbformat.write(nb, tmp_path / "mine.ipynb")
     [entry] = grade([tmp_path / "mine.ipynb"], tmp_path / "g.csv", lecture="03",
-                    lectures_dir=ROOT / "lectures", progress=False)
+                    lectures_dir=course, progress=False)
     assert entry["reason"] == ("this notebook asks for the exercises of lecture 02, not 03: "
                                "check --lecture")
-    assert entry["max_score"] == 4 and entry["score"] == 0
+    assert entry["max_score"] == 5 and entry["score"] == 0
 
 
 def test_changes_to_the_checker_are_seen_in_the_source():

@@ -848,6 +848,11 @@ def _compare(answer, expected, mistakes, up_to_sign, rtol, samples, seed, what, 
     early = _not_an_answer(answer, Cap)
     if early is not None:
         return early
+    exp, problem = _as_sympy(expected, "the expected answer")
+    ans, unread = _as_sympy(answer, Cap)
+    if problem is None and unread is None and _shape(ans) == _shape(exp) and \
+            _count_nodes(ans, MAX_NODES) <= MAX_NODES and ans == exp:
+        return Feedback(True, "Correct.")  # exact and free: nothing to evaluate
     key = FormulaKey.build(expected, mistakes, up_to_sign, rtol, samples, seed, symbols,
                            up_to_factor, others, deadline=deadline)
     return key.judge(answer, what, deadline=deadline, prechecked=True)
@@ -963,8 +968,9 @@ class FormulaKey:
 
     # -- as data (the student edition's fingerprint) ---------------------------------------
 
-    def to_data(self, encode):
+    def to_data(self, encode=None):
         """The key as JSON-able data; `encode` turns a complex array into data."""
+        encode = encode or _encode_values
         points = self.points
         generic, seen = [], set()
         for diagnosis, message, values in self.generic:
