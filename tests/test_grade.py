@@ -16,12 +16,11 @@ import nbformat
 import pytest
 import sympy as sp
 
-from tests.course_fixture import NAMES, make_course, notebook
-from tests.fitted import fitted_answer
-
 from robodyn.checking import compare
 from robodyn.checking.grade import answer_key, decode, grade, parse_srepr
 from robodyn.checking.release import release, release_notebook
+from tests.course_fixture import NAMES, make_course, notebook
+from tests.fitted import fitted_answer
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -176,7 +176,8 @@ instructor's grader, which checks your notebook at other points.
 Build the course pages: `make book` (into `_build/html`).
 """
 
-_STUDENT_MAKEFILE = """# The student edition: `make book` builds the pages, `make lab` opens the lectures.
+_STUDENT_MAKEFILE = """# The student edition: `make book` builds the pages, `make lab`
+# opens the lectures.
 VENV  := .venv
 PY    := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
