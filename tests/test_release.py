@@ -1,11 +1,17 @@
-"""The student-release tool: placeholders, cleared outputs, refusals, runnable copies."""
+"""The student-release tool: placeholders, cleared outputs, refusals, runnable copies, and
+the student repository it writes, which holds no answer key."""
 
+import ast
+import json
+import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import nbformat
 import pytest
+import sympy as sp
 from nbclient import NotebookClient
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 
@@ -18,7 +24,8 @@ from robodyn.checking.release import (
     release_notebook,
 )
 
-LECTURES = Path(__file__).resolve().parent.parent / "lectures"
+ROOT = Path(__file__).resolve().parent.parent
+LECTURES = ROOT / "lectures"
 SOL = {"tags": [SOLUTION_TAG]}
 
 
@@ -152,23 +159,141 @@ def test_cli_refusals_exit_2_without_traceback(tmp_path):
         assert "error:" in done.stderr and "Traceback" not in done.stderr, done.stderr
     done = _cli("lectures", "--out", "student", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    assert "released student/09_x.ipynb" in done.stdout
+    assert "wrote student/09_x.ipynb" in done.stdout
     assert _cli("--help", cwd=tmp_path).returncode == 0
+    # an answer key that cannot be fingerprinted is refused, and nothing is written
+    (src / "exercises").mkdir()
+    (src / "exercises" / "lecture09.py").write_text(
+        "import sympy as sp\nfrom robodyn.checking import Formula\n"
+        "EXERCISES = [Formula(name='w', title='w', expected=sp.Integer(6))]\n")
+    done = _cli("lectures", "--out", "student2", cwd=tmp_path)
+    assert done.returncode == 2 and "cannot fingerprint" in done.stderr, done.stderr
+    assert "bare number" in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "student2").exists()
+    (src / "exercises" / "lecture09.py").write_text("EXERCISES = [1/0]\n")
+    done = _cli("lectures", "--out", "student2", cwd=tmp_path)
+    assert done.returncode == 2 and "lecture09.py, line 1" in done.stderr, done.stderr
+    assert "ZeroDivisionError" in done.stderr and "Traceback" not in done.stderr
 
 
-# The real lectures: released copies run top to bottom and every check says "not attempted".
+# The real course: the student repository, its notebooks run on fingerprints alone.
 
 @pytest.fixture(scope="module")
-def released_lectures(tmp_path_factory):
-    out = tmp_path_factory.mktemp("student")
-    paths = release(LECTURES, out)
+def student_repo(tmp_path_factory):
+    out = tmp_path_factory.mktemp("student") / "course-student"
+    release(ROOT, out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def released_lectures(student_repo):
     runs = {}
-    for path in paths:
+    env = dict(os.environ, ROBODYN_STATIC_EXPLORERS="1")
+    env.pop("ROBODYN_EXERCISES", None)
+    for path in sorted((student_repo / "lectures").glob("*.ipynb")):
         nb = nbformat.read(path, as_version=4)
         NotebookClient(nb, timeout=300, kernel_name="python3",
-                       resources={"metadata": {"path": str(LECTURES)}}).execute()
+                       resources={"metadata": {"path": str(path.parent)}}).execute(env=env)
         runs[path.name] = nb
     return runs
+
+
+def test_the_student_repository_is_complete(student_repo):
+    for name in ("README.md", "Makefile", "pyproject.toml", "requirements.txt", "_config.yml",
+                 "_toc.yml", "book/intro.md", "src/robodyn/__init__.py",
+                 "src/robodyn/checking/exercise.py"):
+        assert (student_repo / name).is_file(), name
+    prints = sorted(p.name for p in (student_repo / "lectures" / "exercises").iterdir())
+    keys = sorted(p.stem + ".json" for p in (LECTURES / "exercises").glob("lecture*.py"))
+    assert prints == keys and prints
+    assert not list(student_repo.rglob("__pycache__")) and not list(student_repo.rglob("*.pyc"))
+
+
+def _key_texts():
+    """Every text of the answer key that must not be in the student repository."""
+    from sympy.physics.vector.printing import vlatex
+
+    from robodyn.checking.exercise import Formula, Function, Number, load_exercises
+
+    texts = {}
+    for path in sorted((LECTURES / "exercises").glob("lecture*.py")):
+        for exercise in load_exercises(path).values():
+            where = f"{exercise.lecture}.{exercise.name}"
+            if len(exercise.solution_text) >= 12:
+                texts[exercise.solution_text] = f"{where}: the worked solution"
+            if isinstance(exercise, Formula):
+                expected = exercise.expected_answer()
+                items = [expected] + (list(sp.Matrix(expected)) if isinstance(
+                    expected, (sp.MatrixBase, list, tuple)) else [])
+                for item in items:
+                    if len(str(item)) < 8:  # an entry like 0, 1 or m2 is no key
+                        continue
+                    for text in (str(item), sp.srepr(item), sp.latex(item), vlatex(item)):
+                        if len(text) >= 10:
+                            texts[text] = f"{where}: the expected formula"
+            elif isinstance(exercise, Number):
+                x = float(exercise.expected_answer())
+                for k in range(exercise.precision + 1, 16):
+                    texts[f"{x:.{k}g}"] = f"{where}: the expected number"
+                texts[repr(x)] = f"{where}: the expected number"
+            elif isinstance(exercise, Function):
+                texts[exercise.name + " = lambda"] = f"{where}: the function"
+    for nb_path in sorted(LECTURES.glob("*.ipynb")):
+        nb = nbformat.read(nb_path, as_version=4)
+        for cell in nb.cells:
+            if SOLUTION_TAG in cell.metadata.get("tags", []):
+                texts[cell.source] = f"{nb_path.name}: a solution cell"
+                for node in ast.parse(cell.source).body:  # each answer, as it is written
+                    value = ast.get_source_segment(cell.source, node.value)
+                    if len(value) >= 12:
+                        texts[value] = f"{nb_path.name}: an answer of a solution cell"
+    return texts
+
+
+def test_the_student_repository_holds_no_key(student_repo):
+    texts = _key_texts()
+    assert len(texts) > 50
+    numbers = {t for t, why in texts.items() if why.endswith("number")}
+    files = [p for p in student_repo.rglob("*") if p.is_file()]
+    assert len(files) > 20
+    for path in files:
+        content = path.read_bytes().decode("utf-8", errors="ignore")
+        for text, why in texts.items():
+            if text in numbers:
+                found = re.search(rf"(?<![\d.]){re.escape(text)}(?!\d)", content)
+            else:
+                found = text in content
+            assert not found, f"{path.relative_to(student_repo)} holds {why}: {text[:80]!r}"
+
+
+def test_the_student_library_defines_no_course_key(student_repo):
+    probe = (
+        "import importlib, json, pkgutil, sys\n"
+        "import robodyn\n"
+        "from robodyn.checking.exercise import _Exercise\n"
+        "assert robodyn.__file__.startswith(sys.argv[1]), robodyn.__file__\n"
+        "names = [m.name for m in pkgutil.walk_packages(robodyn.__path__, 'robodyn.')]\n"
+        "found = []\n"
+        "for name in names:\n"
+        "    if name.endswith(('__main__', '.grade', '.release')):\n"
+        "        continue\n"
+        "    module = importlib.import_module(name)\n"
+        "    found += [f'{name}.{k}' for k, v in vars(module).items()\n"
+        "              if isinstance(v, _Exercise) or (isinstance(v, list) and v and\n"
+        "                                              isinstance(v[0], _Exercise))]\n"
+        "assert not [n for n in names if 'lecture' in n], names\n"
+        "ex = robodyn.checking.exercises('03')\n"
+        "kinds = sorted({type(e).__name__ for e in ex})\n"
+        "print(json.dumps({'found': found, 'kinds': kinds, 'source': str(ex._source)}))\n")
+    env = dict(os.environ, PYTHONPATH=str(student_repo / "src"))
+    env.pop("ROBODYN_EXERCISES", None)
+    done = subprocess.run([sys.executable, "-c", probe, str(student_repo / "src")],
+                          cwd=student_repo / "lectures", env=env, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["found"] == [] and result["kinds"] == ["_Fingerprinted"]
+    assert result["source"].endswith("lecture03.json")
 
 
 def test_every_lecture_is_released(released_lectures):

@@ -892,8 +892,8 @@ def load_exercises(path, lecture=None):
     except Exception as exc:
         line = ""
         tb = exc.__traceback__
-        while tb is not None:
-            if tb.tb_frame.f_code.co_filename == str(path):
+        while tb is not None:  # the last line of the file itself that the error went through
+            if Path(tb.tb_frame.f_code.co_filename).resolve() == path.resolve():
                 line = f", line {tb.tb_lineno}"
             tb = tb.tb_next
         if isinstance(exc, SyntaxError):
