@@ -12,4 +12,5 @@ parts:
   - caption: Reference
     chapters:
       - file: book/notation
+      - file: book/instructor
       - file: book/references

@@ -121,10 +121,17 @@ class Feedback:
 
     def _repr_html_(self):
         colour = {"correct": "#1b7a33", "not attempted": "#6b6b6b"}.get(self.status, "#b3261e")
-        mark = {"correct": "&#10004; Correct", "not attempted": "&#8230; Not attempted"}.get(
-            self.status, "&#10008; Not yet")
+        mark = {"correct": "&#10004;", "not attempted": "&#8230;"}.get(self.status, "&#10008;")
+        text = html.escape(self.message)
+        # the verdict is said once: "✔ Correct.", "✘ Not yet: ...", "✘ Not yet: your answer
+        # is a string ..." (a message that does not start with its verdict gets one)
+        if not self.message.startswith(("Correct", "Not yet", "Not attempted")):
+            text = f"Not yet: {text[:1].lower()}{text[1:]}" if not self.passed else text
+        head, _, rest = text.partition(":") if text.startswith("Not yet:") else (text, "", "")
+        body = f"<b>{head}:</b>{rest}" if rest else f"<b>{text}</b>" if self.passed or \
+            self.status == "not attempted" else text
         return (f'<div style="border-left:4px solid {colour};padding:4px 10px;">'
-                f'<b style="color:{colour}">{mark}</b> {html.escape(self.message)}</div>')
+                f'<b style="color:{colour}">{mark}</b> {body}</div>')
 
 
 class _Unsupported(Exception):
