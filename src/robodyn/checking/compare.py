@@ -349,7 +349,7 @@ def _numeric_slow(roots, env, n, deadline):
     for k in range(n):
         subs = {leaf: sp.Float(values[k].real, 17) for leaf, values in env.items()}
         for j, root in enumerate(roots):
-            if time.perf_counter() > deadline:
+            if deadline is not None and time.perf_counter() > deadline:
                 raise _TooSlow
             value = sp.N(root.xreplace(subs), 17)
             try:
@@ -955,7 +955,10 @@ class FormulaKey:
         self.up_to_sign, self.up_to_factor, self.rtol, self.seed = (
             bool(up_to_sign), bool(up_to_factor), float(rtol), int(seed))
         leaves_funcs = set(exp_funcs) | {f for w in wrong.values() for f in _unknowns(w)[1]}
-        points = _Points(set(self.symbols.values()), leaves_funcs, samples, seed, deadline,
+        # building a key may take the slow (evalf) path for an unusual function, but not
+        # for ever
+        budget = deadline if deadline is not None else time.perf_counter() + 10.0
+        points = _Points(set(self.symbols.values()), leaves_funcs, samples, seed, budget,
                          times, ranges=ranges)
         self.points = points
         self.listed = _names(exp_symbols | own_symbols, {f for f in exp_funcs | own_funcs
@@ -971,6 +974,7 @@ class FormulaKey:
         self.transposed = points.values(exp.T) if square else None
         self.generic = _Lazy(_generic_mistakes(exp, points, known)) if not self.numeric \
             else _Lazy(iter(()))
+        points.deadline = deadline
         return self
 
     # -- as data (the student edition's fingerprint) ---------------------------------------
