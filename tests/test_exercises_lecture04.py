@@ -1,31 +1,38 @@
-"""The checked exercises of lecture 4 (the 2R planar arm).
+"""The checked exercises of lecture 4 (lectures/exercises/lecture04.py).
 
-For each exercise: right answers written in different ways pass, the known mistakes fail with
-their specific hint, and the expected answer itself is confirmed independently (symbolic
-Newton–Euler, the Christoffel construction, the model).
-
-The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
+Every expected answer is confirmed independently: the loaded arm on the tilted table and the
+RP arm are built from scratch with sympy.physics.mechanics (frames, points, rigid bodies, a
+particle, gravity as a force along the world's vertical) and their equations come from its
+LagrangesMethod; the Coriolis matrix is rebuilt from the Christoffel symbols of that mass
+matrix, and the number of 4.5 is that model's torque at the stated state, and robodyn's
+numeric Newton–Euler on the merged tip link as a second opinion. Then, per exercise: right
+answers written in different ways pass, every listed mistake fails with its own hint, generic
+slips are diagnosed, and answers that are no answer at all are told so without raising.
 """
+
+import itertools
 
 import numpy as np
 import pytest
 import sympy as sp
+import sympy.physics.mechanics as me
 
 import robodyn as rd
 from robodyn import newton_euler
-from robodyn.checking.lecture04 import MISPRINTS, _rod_tau
 
 ex = rd.checking.exercises("04")
 t = rd.t
 th1, th2 = rd.dynamicsymbols("theta1 theta2")
+th, d = rd.dynamicsymbols("theta d")
 m1, l1, r1, I1, m2, l2, r2, I2, g = sp.symbols("m1 l1 r1 I1 m2 l2 r2 I2 g", positive=True)
+m_p, alpha = sp.symbols("m_p alpha", positive=True)
 w1, w2, a1, a2 = th1.diff(t), th2.diff(t), th1.diff(t, 2), th2.diff(t, 2)
 c1, c2, s2, c12 = sp.cos(th1), sp.cos(th2), sp.sin(th2), sp.cos(th1 + th2)
-b = m2 * l1 * r2
-NAMES = ["mass_matrix", "coriolis_matrix", "gravity_vector", "rod_arm_misprints"]
-PARAMS = {"m1": m1, "l1": l1, "r1": r1, "I1": I1, "m2": m2, "l2": l2, "r2": r2, "I2": I2,
-          "g": g}
-ROD = {r1: l1 / 2, I1: m1 * l1**2 / 12, r2: l2 / 2, I2: m2 * l2**2 / 12}
+NAMES = ["payload_mass_matrix", "payload_coriolis_matrix", "tilted_gravity_vector",
+         "rp_arm_misprints", "tilted_torque"]
+FORMULAS = NAMES[:4]
+P = {"m1": 3.0, "l1": 0.5, "r1": 0.3, "I1": 0.08,            # the arm of the page
+     "m2": 1.2, "l2": 0.4, "r2": 0.25, "I2": 0.012, "g": 9.81}
 
 
 def vanishes(expr):
@@ -33,299 +40,404 @@ def vanishes(expr):
     if isinstance(expr, sp.MatrixBase):
         return all(vanishes(e) for e in expr)
     e = sp.expand(sp.expand_trig(expr))
-    e = e.subs({sp.sin(q)**2: 1 - sp.cos(q)**2 for q in (th1, th2)})
+    e = e.subs({sp.sin(q)**2: 1 - sp.cos(q)**2 for q in (th1, th2, th, alpha)})
     return sp.expand(e) == 0
 
 
-def newton_euler_tau():
-    """τ(q, q̇, q̈) of the 2R arm by symbolic Newton–Euler (no energies involved)."""
-    return newton_euler.inverse_dynamics_symbolic([th1, th2], PARAMS)
+def expected(name):
+    return getattr(ex, name).expected_answer()
 
 
-def _values(expr, points):
-    """The entries of expr at each random point (derivatives replaced before the angles)."""
-    out = []
-    for rates, angles, params in points:
-        e = sp.Matrix([expr]) if not isinstance(expr, sp.MatrixBase) else expr
-        e = e.xreplace(rates).xreplace(angles).xreplace(params)
-        out.append([complex(v) for v in e])
-    return np.array(out)
+def mistakes(name):
+    return getattr(ex, name).mistake_answers()
+
+
+# -- independent references: sympy.physics.mechanics from scratch --------------------------------
+
+@pytest.fixture(scope="module")
+def loaded_arm():
+    """The 2R arm with a particle m_p at the tip, in a plane tilted by α about its x axis
+    (gravity -g along the world's vertical): M, the velocity terms and G from LagrangesMethod."""
+    N = me.ReferenceFrame("N")
+    plane = N.orientnew("plane", "Axis", (alpha, N.x))
+    A1 = plane.orientnew("A1", "Axis", (th1, plane.z))
+    A2 = A1.orientnew("A2", "Axis", (th2, A1.z))
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    C1 = O.locatenew("C1", r1 * A1.x)
+    C1.v2pt_theory(O, N, A1)
+    E = O.locatenew("E", l1 * A1.x)
+    E.v2pt_theory(O, N, A1)
+    C2 = E.locatenew("C2", r2 * A2.x)
+    C2.v2pt_theory(E, N, A2)
+    tip = E.locatenew("tip", l2 * A2.x)
+    tip.v2pt_theory(E, N, A2)
+    bodies = [me.RigidBody("B1", C1, A1, m1, (me.inertia(A1, 0, 0, I1), C1)),
+              me.RigidBody("B2", C2, A2, m2, (me.inertia(A2, 0, 0, I2), C2)),
+              me.Particle("payload", tip, m_p)]
+    loads = [(C1, -m1 * g * N.z), (C2, -m2 * g * N.z), (tip, -m_p * g * N.z)]
+    lm = me.LagrangesMethod(me.Lagrangian(N, *bodies), [th1, th2], forcelist=loads, frame=N)
+    lm.form_lagranges_equations()
+    M = lm.mass_matrix
+    forcing = lm.forcing        # M q̈ = forcing = -(C q̇ + G)
+    G = -forcing.subs({w1: 0, w2: 0})
+    h = -forcing.subs(g, 0)
+    return M, h, G
+
+
+@pytest.fixture(scope="module")
+def rp_arm():
+    """The RP arm: link 1 turns by θ, a slider (a rigid body turning with it) at d along it;
+    τ and f as generalized forces; returns [τ, f] solved from LagrangesMethod, and T + V."""
+    N = me.ReferenceFrame("N")
+    A = N.orientnew("A", "Axis", (th, N.z))
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    C1 = O.locatenew("C1", r1 * A.x)
+    C1.v2pt_theory(O, N, A)
+    C2 = O.locatenew("C2", d * A.x)
+    C2.set_vel(N, C2.pos_from(O).dt(N))
+    link = me.RigidBody("link", C1, A, m1, (me.inertia(A, 0, 0, I1), C1))
+    slider = me.RigidBody("slider", C2, A, m2, (me.inertia(A, 0, 0, I2), C2))
+    tau, f = sp.symbols("tau f")
+    loads = [(C1, -m1 * g * N.y), (C2, -m2 * g * N.y), (A, tau * N.z),
+             (C2, f * A.x), (O, -f * A.x)]   # the slide's actuator pushes slider and link apart
+    lm = me.LagrangesMethod(me.Lagrangian(N, link, slider), [th, d], forcelist=loads, frame=N)
+    eqs = lm.form_lagranges_equations()
+    solved = sp.solve(list(eqs), [tau, f], dict=True)[0]
+    energy = (link.kinetic_energy(N) + slider.kinetic_energy(N)
+              + m1 * g * C1.pos_from(O).dot(N.y) + m2 * g * C2.pos_from(O).dot(N.y))
+    return sp.Matrix([solved[tau], solved[f]]), energy
+
+
+def christoffel_C(M, q, qd):
+    n = len(q)
+    gam = [[[(M[k, j].diff(q[i]) + M[k, i].diff(q[j]) - M[i, j].diff(q[k])) / 2
+             for j in range(n)] for i in range(n)] for k in range(n)]
+    return sp.Matrix(n, n, lambda k, j: sum(gam[k][i][j] * qd[i] for i in range(n)))
+
+
+def test_payload_mass_matrix_is_what_the_particle_adds(loaded_arm):
+    M, _, _ = loaded_arm
+    assert vanishes(M - M.subs(m_p, 0) - expected("payload_mass_matrix"))
+    # and the arm without payload is the page's arm
+    assert vanishes(M.subs(m_p, 0) - rd.models.planar_arm(2).mass_matrix)
+
+
+def test_payload_coriolis_matrix_is_christoffel_of_the_loaded_arm(loaded_arm):
+    M, h, _ = loaded_arm
+    C = expected("payload_coriolis_matrix")
+    assert vanishes(C - christoffel_C(M, [th1, th2], [w1, w2]))
+    assert vanishes(C * sp.Matrix([w1, w2]) - h)       # the velocity terms of the equations
+    N = M.diff(t) - 2 * C
+    assert vanishes(N + N.T)                            # Ṁ - 2C skew-symmetric
+
+
+def test_tilted_gravity_vector_is_that_of_the_tilted_model(loaded_arm):
+    _, _, G = loaded_arm
+    assert vanishes(G - expected("tilted_gravity_vector"))
+    # a vertical plane (α = 90°) without payload is the page's arm
+    assert vanishes(G.subs({alpha: sp.pi / 2, m_p: 0}) - rd.models.planar_arm(2).gravity_vector)
+
+
+def test_rp_equations_are_those_of_the_mechanics_model(rp_arm):
+    tau_f, _ = rp_arm
+    assert vanishes(tau_f - expected("rp_arm_misprints"))
+
+
+def test_rp_corrected_equations_balance_power_and_the_printed_do_not(rp_arm):
+    """dE/dt = τ θ̇ + f ḋ: the test the task suggests, true for the answer only."""
+    _, energy = rp_arm
+    rates = sp.Matrix([th.diff(t), d.diff(t)])
+    power = lambda eqs: (eqs.T * rates)[0]                      # noqa: E731
+    assert vanishes(energy.diff(t) - power(expected("rp_arm_misprints")))
+    printed = next(w for h, w in mistakes("rp_arm_misprints").items() if "printed" in h)
+    assert not vanishes(energy.diff(t) - power(printed))
+
+
+def _mechanics_tau1(loaded_arm, params, mp, tilt, q, qd):
+    M, h, G = loaded_arm
+    values = {sp.Symbol(k, positive=True): v for k, v in params.items()}
+    values.update({m_p: mp, alpha: tilt})
+    tau = (h + G).subs({w1: qd[0], w2: qd[1]}).subs({th1: q[0], th2: q[1]}).subs(values)
+    return float(tau[0])
+
+
+def test_tilted_torque_is_the_mechanics_models_torque(loaded_arm):
+    q, qd, tilt = np.radians([50.0, -80.0]), [1.5, -2.0], np.radians(25.0)
+    ref = _mechanics_tau1(loaded_arm, P, 0.5, tilt, q, qd)
+    assert expected("tilted_torque") == pytest.approx(ref, rel=1e-12)
+    # second opinion: numeric Newton–Euler of the arm with the payload merged into link 2,
+    # in the plane's gravity g sin α
+    merged = rd.models.tip_payload(P, 0.5) | {"g": P["g"] * np.sin(tilt)}
+    tau_ne = newton_euler.inverse_dynamics(q[None], np.array(qd)[None], np.zeros((1, 2)),
+                                           merged)
+    assert tau_ne[0, 0] == pytest.approx(ref, rel=1e-10)
+    assert ref == pytest.approx(5.966433, abs=1e-6)
+
+
+def test_tilted_torque_mistakes_are_physics_slips(loaded_arm):
+    """The listed wrong numbers are what the named slips give in the mechanics model."""
+    q, qd, tilt = np.radians([50.0, -80.0]), [1.5, -2.0], np.radians(25.0)
+    wrong = mistakes("tilted_torque")
+    by_fragment = {
+        "only g sin α": _mechanics_tau1(loaded_arm, P, 0.5, np.pi / 2, q, qd),
+        "the payload is missing": _mechanics_tau1(loaded_arm, P, 0.0, tilt, q, qd),
+        "velocity torques": _mechanics_tau1(loaded_arm, P, 0.5, tilt, q, [0.0, 0.0]),
+    }
+    for fragment, value in by_fragment.items():
+        hint = next(h for h in wrong if fragment in h)
+        assert wrong[hint] == pytest.approx(value, rel=1e-12)
+
+
+# -- every exercise: the key builds, the answer passes, the mistakes are told --------------------
+
+@pytest.mark.parametrize("name", NAMES)
+def test_key_builds_and_expected_answer_passes(name):
+    exercise = getattr(ex, name)
+    exercise.key()                      # raises if the exercise is set up wrongly
+    fb = exercise.check(exercise.expected_answer())
+    assert fb.passed and fb.status == "correct", fb.message
+    assert fb.diagnosis != "misconfigured"
+    assert exercise.hint() and exercise.solution()
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_the_listed_mistakes_differ_from_the_answer_and_from_each_other(name):
+def test_every_listed_mistake_fails_with_its_hint(name):
     exercise = getattr(ex, name)
-    rng = np.random.default_rng(7)
-    g2 = sp.Symbol("g2", positive=True)
-    points = [({a1: rng.normal(), a2: rng.normal(), w1: rng.normal(), w2: rng.normal()},
-               {th1: rng.uniform(-3, 3), th2: rng.uniform(-3, 3)},
-               {s: rng.uniform(0.5, 2) for s in (m1, l1, r1, I1, m2, l2, r2, I2, g, g2)})
-              for _ in range(3)]
-    values = [_values(w, points) for w in [exercise.expected(), *exercise.mistakes().values()]]
-    for k, v in enumerate(values):
-        for other in values[k + 1:]:
-            assert not np.allclose(v, other, rtol=1e-6, atol=1e-9)
+    listed = exercise.mistake_answers()
+    assert 2 <= len(listed)
+    for hint, wrong in listed.items():
+        fb = exercise.check(wrong)
+        assert not fb.passed and fb.status == "incorrect", hint
+        assert hint in fb.message, (hint, fb.message)
 
 
-# -- 4.1 the mass matrix --------------------------------------------------------------------
-
-def _M(I1_=I1, I2_=I2, r1_=r1, r2_=r2, l1_=l1):
-    m11 = I1_ + m1 * r1_**2 + I2_ + m2 * (l1_**2 + r2_**2 + 2 * l1_ * r2_ * c2)
-    m12 = I2_ + m2 * (r2_**2 + l1_ * r2_ * c2)
-    return sp.Matrix([[m11, m12], [m12, I2_ + m2 * r2_**2]])
-
-
-def _kinetic():
-    """T of the arm from König's theorem with the raw centre-of-mass velocities."""
-    p1 = sp.Matrix([r1 * c1, r1 * sp.sin(th1)])
-    p2 = sp.Matrix([l1 * c1 + r2 * c12, l1 * sp.sin(th1) + r2 * sp.sin(th1 + th2)])
-    v1, v2 = p1.diff(t), p2.diff(t)
-    return (m1 * v1.dot(v1) + I1 * w1**2 + m2 * v2.dot(v2) + I2 * (w1 + w2)**2) / 2
-
-
-def test_mass_matrix_accepts_right_answers():
-    plain = {s: sp.Symbol(s.name) for s in (m1, l1, r1, I1, m2, r2, I2)}
-    for answer in [_M(), rd.models.planar_arm(2).mass_matrix,
-                   sp.hessian(_kinetic(), [w1, w2]),             # raw, unsimplified
-                   _M().applyfunc(sp.expand),
-                   _M().xreplace(plain),                        # symbols without assumptions
-                   [[_M()[0, 0], _M()[0, 1]], [_M()[1, 0], _M()[1, 1]]]]:   # nested lists
-        fb = ex.mass_matrix.check(answer)
-        assert fb.passed, fb.message
+@pytest.mark.parametrize("name", FORMULAS)
+def test_listed_mistakes_differ_from_the_answer_and_from_each_other(name):
+    symbols = [m1, l1, r1, I1, m2, l2, r2, I2, g, m_p, alpha]
+    funcs = [th1, th2, th, d]
+    rates = [f.diff(t, k) for f in funcs for k in (2, 1)]
+    values = []
+    for candidate in [expected(name), *mistakes(name).values()]:
+        rows = []
+        for k in range(3):
+            point = np.random.default_rng(k)
+            subs = {s: point.uniform(0.5, 1.5) for s in rates}
+            angles = {f: point.uniform(-2, 2) for f in funcs}
+            params = {s: point.uniform(0.5, 2.0) for s in symbols}
+            e = sp.Matrix(candidate).xreplace(subs).xreplace(angles).xreplace(params)
+            rows.append([complex(v) for v in e])
+        values.append(np.array(rows))
+    for i, j in itertools.combinations(range(len(values)), 2):
+        assert not np.allclose(values[i], values[j], rtol=1e-9, atol=1e-12), (i, j)
 
 
-@pytest.mark.parametrize("answer, fragment", [
-    (_M(I1_=I1 + m1 * r1**2, I2_=I2 + m2 * r2**2), "counts that part twice"),
-    (_M(I2_=I2 + m2 * r2**2), "link 2"),
-    (_M(r1_=0), "not about joint 1"),
-    (_M(r2_=l2), "l2 where the centre-of-mass distance r2 belongs"),
-    (_M(r1_=l1), "l1 where the centre-of-mass distance r1 belongs"),
-    (_M(l1_=r1), "r1 where the link length l1 belongs"),
-    (_M() - I2 * sp.Matrix([[1, 1], [1, 0]]), "θ̇1 + θ̇2"),
-    (_M() + sp.Matrix([[0, _M()[0, 1]], [_M()[1, 0], 0]]), "twice too large"),
-    (_M().T.subs(c2, sp.sin(th2)), "differ"),
-    (_M()[:, 0], "column of 2"),
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("answer", [None, rd.checking.NOT_ATTEMPTED])
+def test_missing_answers_are_not_attempted(name, answer):
+    fb = getattr(ex, name).check(answer)
+    assert not fb.passed and fb.status == "not attempted"
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("answer", ["m_p*l2**2", {"M": 1}])
+def test_strings_and_dicts_are_invalid(name, answer):
+    fb = getattr(ex, name).check(answer)
+    assert not fb.passed and fb.status == "invalid"
+
+
+@pytest.mark.parametrize("name, answer", [
+    ("payload_mass_matrix", sp.Matrix([m_p * l2**2, m_p * l1 * l2])),
+    ("payload_coriolis_matrix", m2 * l1 * r2 * s2 * w1),
+    ("tilted_gravity_vector", sp.Matrix([[g * m2 * r2 * c12, g * m2 * r2 * c12]])),
+    ("rp_arm_misprints", sp.zeros(2, 2) + sp.eye(2) * m2 * d.diff(t, 2)),
 ])
-def test_mass_matrix_rejects_mistakes_with_their_hint(answer, fragment):
-    fb = ex.mass_matrix.check(answer)
+def test_a_wrong_shape_is_told_and_never_raises(name, answer):
+    fb = getattr(ex, name).check(answer)
     assert not fb.passed
-    assert fragment in fb.message
+    assert fb.diagnosis in ("wrong shape", "transposed shape"), fb.message
 
 
-def test_mass_matrix_expected_agrees_with_newton_euler():
-    tau = newton_euler_tau()
-    M_ne = sp.Matrix(2, 2, lambda i, j: tau[i].diff([a1, a2][j]))
-    assert vanishes(M_ne - ex.mass_matrix.expected())
+# -- 4.1 what a tip payload adds to M ------------------------------------------------------------
+
+def _dM():
+    k12 = l2**2 + l1 * l2 * c2
+    return m_p * sp.Matrix([[l1**2 + l2**2 + 2 * l1 * l2 * c2, k12], [k12, l2**2]])
 
 
-# -- 4.2 the Coriolis matrix ---------------------------------------------------------------
-
-def _C():
-    return sp.Matrix([[-b * s2 * w2, -b * s2 * (w1 + w2)], [b * s2 * w1, 0]])
-
-
-def _christoffel_C(M):
-    q, qd = [th1, th2], [w1, w2]
-    gam = [[[(M[k, j].diff(q[i]) + M[k, i].diff(q[j]) - M[i, j].diff(q[k])) / 2
-             for j in range(2)] for i in range(2)] for k in range(2)]
-    return sp.Matrix(2, 2, lambda k, j: sum(gam[k][i][j] * qd[i] for i in range(2)))
+def _tip_kinetic():
+    tip = sp.Matrix([l1 * c1 + l2 * c12, l1 * sp.sin(th1) + l2 * sp.sin(th1 + th2)])
+    v = tip.diff(t)
+    return m_p * v.dot(v) / 2
 
 
-def test_coriolis_matrix_accepts_right_answers():
-    for answer in [_C(), rd.models.planar_arm(2).coriolis_matrix, _christoffel_C(_M()),
-                   _C().applyfunc(sp.expand),
-                   sp.Matrix([[-l1 * m2 * r2 * s2 * w2, -l1 * m2 * r2 * s2 * w1
-                               - l1 * m2 * r2 * s2 * w2], [l1 * m2 * r2 * s2 * w1, 0]])]:
-        fb = ex.coriolis_matrix.check(answer)
+def test_payload_mass_matrix_accepts_right_answers():
+    for answer in [_dM(),
+                   sp.hessian(_tip_kinetic(), [w1, w2]),            # raw: holds θ1, sin², cos²
+                   _dM().applyfunc(sp.expand),
+                   [[_dM()[0, 0], _dM()[0, 1]], [_dM()[1, 0], _dM()[1, 1]]]]:
+        fb = ex.payload_mass_matrix.check(answer)
         assert fb.passed, fb.message
 
 
 @pytest.mark.parametrize("answer, fragment", [
-    (_C().T, "C transposed"),
-    (2 * _C(), "the ½ of the Christoffel symbols is missing"),
-    (_C().subs(r2, l2), "l2 where the centre-of-mass distance r2 belongs"),
-    (sp.Matrix([[0, -b * s2 * w2], [b * s2 * w1, 0]]), "Coriolis term is dropped"),
-    (sp.Matrix([[0, -b * s2 * (w1 + w2)], [b * s2 * w1, 0]]), "Coriolis term is halved"),
-    (sp.Matrix([[-b * s2 * w2, -b * s2 * w2], [b * s2 * w1, 0]]), "Coriolis term is halved"),
-    (sp.Matrix([[-b * s2 * w2, -b * s2 * w1], [0, 0]]), "centrifugal terms"),
-    (sp.Matrix([[-2 * b * s2 * w2, -b * s2 * w2], [b * s2 * w1, 0]]),
-     "not the one built from the Christoffel symbols"),
-    (sp.Matrix([[0, -b * s2 * (2 * w1 + w2)], [b * s2 * w1, 0]]),
-     "not the one built from the Christoffel symbols"),
+    (-_dM(), "sign"),
+    (_dM().subs(l2, r2), "not at link 2's centre of mass"),
+    (_dM() + rd.models.planar_arm(2).mass_matrix, "the whole mass matrix"),
+    (_dM() + m_p * sp.Matrix([[2 * l1 * l2 * (1 - c2), 0], [0, 0]]), "law of cosines"),
+    (_dM() + m_p * sp.Matrix([[0, _dM()[0, 1] / m_p], [_dM()[1, 0] / m_p, 0]]), "twice"),
+])
+def test_payload_mass_matrix_diagnoses_slips(answer, fragment):
+    fb = ex.payload_mass_matrix.check(answer)
+    assert not fb.passed and fragment in fb.message, fb.message
+
+
+# -- 4.2 the Coriolis matrix of the loaded arm ---------------------------------------------------
+
+B = l1 * (m2 * r2 + m_p * l2)
+
+
+def _C(b=B):
+    return b * s2 * sp.Matrix([[-w2, -(w1 + w2)], [w1, 0]])
+
+
+def test_payload_coriolis_matrix_accepts_right_answers():
+    M = rd.models.planar_arm(2).mass_matrix + _dM()
+    for answer in [_C(), _C().applyfunc(sp.expand), christoffel_C(M, [th1, th2], [w1, w2]),
+                   sp.Matrix([[-(m2 * r2 * l1 + m_p * l1 * l2) * s2 * w2,
+                               -(m2 * r2 * l1 + m_p * l1 * l2) * s2 * w1
+                               - (m2 * r2 * l1 + m_p * l1 * l2) * s2 * w2],
+                              [(m2 * r2 * l1 + m_p * l1 * l2) * s2 * w1, 0]])]:
+        fb = ex.payload_coriolis_matrix.check(answer)
+        assert fb.passed, fb.message
+
+
+@pytest.mark.parametrize("answer, fragment", [
+    (_C().T, "transpose"),
+    (2 * _C(), "twice"),
     (-_C(), "sign"),
-    (sp.Matrix([[-b * s2 * w2], [b * s2 * w1]]), "column of 2"),
-    ("C", "string"),
+    (rd.models.planar_arm(2).coriolis_matrix, "the payload is missing"),
+    (B * s2 * sp.Matrix([[-2 * w2, -w2], [w1, 0]]), "not the one built from the Christoffel"),
 ])
-def test_coriolis_matrix_rejects_mistakes_with_their_hint(answer, fragment):
-    fb = ex.coriolis_matrix.check(answer)
-    assert not fb.passed
-    assert fragment in fb.message
+def test_payload_coriolis_matrix_diagnoses_slips(answer, fragment):
+    fb = ex.payload_coriolis_matrix.check(answer)
+    assert not fb.passed and fragment in fb.message, fb.message
 
 
-def test_coriolis_matrix_expected_is_christoffel_skew_and_agrees_with_newton_euler():
-    C, M = ex.coriolis_matrix.expected(), ex.mass_matrix.expected()
-    assert vanishes(C - _christoffel_C(M))
-    N = M.diff(t) - 2 * C
-    assert vanishes(N + N.T)
-    qd = sp.Matrix([w1, w2])
-    at_zero_acc = newton_euler_tau().subs({a1: 0, a2: 0})
-    G_ne = at_zero_acc.subs({w1: 0, w2: 0})
-    assert vanishes(at_zero_acc - G_ne - C * qd)
+# -- 4.3 gravity on the tilted table -------------------------------------------------------------
+
+SIN_ALPHA, SIN_TH = sp.sin(alpha), sp.sin(th)
 
 
-def test_coriolis_check_is_fast():
-    import time
-    start = time.perf_counter()
-    ex.coriolis_matrix.check(sp.Matrix([[-2 * b * s2 * w2, -b * s2 * w2], [b * s2 * w1, 0]]))
-    assert time.perf_counter() - start < 2.0
+def _G(tilt=SIN_ALPHA):
+    outer = m2 * r2 + m_p * l2
+    return g * tilt * sp.Matrix([(m1 * r1 + (m2 + m_p) * l1) * c1 + outer * c12, outer * c12])
 
 
-# -- 4.3 the gravity vector -------------------------------------------------------------------
-
-def _G(r1_=r1, l1_=l1, r2_=r2):
-    return sp.Matrix([g * (m1 * r1_ + m2 * l1_) * c1 + g * m2 * r2_ * c12, g * m2 * r2_ * c12])
-
-
-def test_gravity_vector_accepts_right_answers():
-    V = m1 * g * r1 * sp.sin(th1) + m2 * g * (l1 * sp.sin(th1) + r2 * sp.sin(th1 + th2))
-    for answer in [_G(), rd.models.planar_arm(2).gravity_vector,
-                   sp.Matrix([V.diff(th1), V.diff(th2)]),
-                   [g * m1 * r1 * c1 + g * m2 * (l1 * c1 + r2 * c12), g * m2 * r2 * c12],
-                   _G().applyfunc(lambda e: sp.expand(sp.expand_trig(e)))]:
-        fb = ex.gravity_vector.check(answer)
+def test_tilted_gravity_vector_accepts_right_answers():
+    s1, s12 = sp.sin(th1), sp.sin(th1 + th2)
+    V = g * sp.sin(alpha) * (m1 * r1 * s1 + m2 * (l1 * s1 + r2 * s12) + m_p * (l1 * s1 + l2 * s12))
+    for answer in [_G(), sp.Matrix([V.diff(th1), V.diff(th2)]),
+                   _G(sp.cos(sp.pi / 2 - alpha)),                               # trig rewritten
+                   _G().applyfunc(lambda e: sp.expand(sp.expand_trig(e))),
+                   [_G()[0], _G()[1]]]:
+        fb = ex.tilted_gravity_vector.check(answer)
         assert fb.passed, fb.message
 
 
 @pytest.mark.parametrize("answer, fragment", [
-    (-_G(), "sign of the gravity term"),
-    (_G().subs({c1: sp.sin(th1), c12: sp.sin(th1 + th2)}), "sin and cos are swapped"),
-    (_G(r2_=l2), "l2 where the centre-of-mass distance r2 belongs"),
-    (_G(l1_=r1), "r1 where the link length l1 belongs"),
-    (_G(r1_=l1), "l1 where the centre-of-mass distance r1 belongs"),
-    (sp.Matrix([g * m1 * r1 * c1, g * m2 * r2 * c12]), "holds up link 2"),
-    (_G().subs(th1 + th2, th2), "relative"),
-    (_G().T, "transpose"),
+    (-_G(), "sign"),
+    (_G(sp.cos(alpha)), "g sin α"),
+    (_G(1), "only the part of gravity that lies in the plane"),
+    (rd.models.planar_arm(2).gravity_vector * sp.sin(alpha), "payload's weight is missing"),
 ])
-def test_gravity_vector_rejects_mistakes_with_their_hint(answer, fragment):
-    fb = ex.gravity_vector.check(answer)
-    assert not fb.passed
-    assert fragment in fb.message
+def test_tilted_gravity_vector_diagnoses_slips(answer, fragment):
+    fb = ex.tilted_gravity_vector.check(answer)
+    assert not fb.passed and fragment in fb.message, fb.message
 
 
-def test_gravity_vector_expected_agrees_with_newton_euler_and_statics():
-    G_ne = newton_euler_tau().subs({a1: 0, a2: 0}).subs({w1: 0, w2: 0})
-    assert vanishes(G_ne - ex.gravity_vector.expected())
-    # the stretched arm held horizontal: each weight times its distance from the joint
-    level = ex.gravity_vector.expected().subs({th1: 0, th2: 0})
-    assert sp.expand(level[0] - g * (m1 * r1 + m2 * (l1 + r2))) == 0
+# -- 4.4 the RP arm's misprints ------------------------------------------------------------------
+
+TD, DD = th.diff(t), d.diff(t)
 
 
-# -- 4.4 the misprints of the uniform-rod equations ------------------------------------------------
-
-ALL = tuple(MISPRINTS)
-
-
-def _tau_rod():
-    tau1 = ((m1 * l1**2 / 3 + m2 * l1**2 + m2 * l2**2 / 3 + m2 * l1 * l2 * c2) * a1
-            + (m2 * l2**2 / 3 + m2 * l1 * l2 * c2 / 2) * a2 - m2 * l1 * l2 * s2 * w1 * w2
-            - m2 * l1 * l2 * s2 * w2**2 / 2 + (m1 / 2 + m2) * g * l1 * c1
-            + m2 * g * l2 * c12 / 2)
-    tau2 = ((m2 * l2**2 / 3 + m2 * l1 * l2 * c2 / 2) * a1 + m2 * l2**2 / 3 * a2
-            + m2 * l1 * l2 * s2 * w1**2 / 2 + m2 * g * l2 * c12 / 2)
-    return sp.Matrix([tau1, tau2])
+def _rp(coriolis=2, centrifugal=-1, slider=I2, gravity=SIN_TH):
+    return sp.Matrix([(I1 + m1 * r1**2 + slider + m2 * d**2) * th.diff(t, 2)
+                      + coriolis * m2 * d * DD * TD + (m1 * r1 + m2 * d) * g * sp.cos(th),
+                      m2 * d.diff(t, 2) + centrifugal * m2 * d * TD**2 + m2 * g * gravity])
 
 
-def test_rod_arm_accepts_right_answers():
-    arm = rd.models.planar_arm(2)
-    model = arm.equations_of_motion.subs(ROD)
-    for answer in [_tau_rod(), model, -_tau_rod(), _tau_rod().applyfunc(sp.expand),
-                   [_tau_rod()[0], _tau_rod()[1]]]:
-        fb = ex.rod_arm_misprints.check(answer)
+PRINTED = _rp(coriolis=1, centrifugal=1, slider=0, gravity=sp.cos(th))   # as the task prints it
+
+
+def test_rp_arm_accepts_right_answers():
+    tau_, f_ = sp.symbols("tau f")
+    right = _rp()
+    for answer in [right, right.applyfunc(sp.expand),
+                   -right,                                              # sides swapped
+                   sp.Matrix([-right[0], right[1]]),                    # one row swapped
+                   [sp.Eq(tau_, right[0]), sp.Eq(f_, right[1])],        # τ = ..., f = ...
+                   right.subs(sp.sin(th), sp.cos(th - sp.pi / 2))]:
+        fb = ex.rp_arm_misprints.check(answer)
         assert fb.passed, fb.message
 
 
-def _printed(*keys):
-    return _rod_tau(keys)
+def test_rp_arm_the_printed_equations_are_recognized():
+    fb = ex.rp_arm_misprints.check(PRINTED)
+    assert not fb.passed and "printed equations" in fb.message
 
 
-@pytest.mark.parametrize("answer, fragments", [
-    (_printed(*ALL), ["exactly as the source prints them"]),
-    (_printed("tau1_g2", "tau2_g2"), ["3 of the 5", "g2", "only one gravitational"]),
-    (_printed("tau1_acc2", "tau2_acc2", "coriolis"), ["m1 where m2 belongs", "symmetric",
-                                                      "cannot appear", "massless link 2"]),
-    (_printed("coriolis"), ["4 of the 5", "Coriolis", "m1 where m2 belongs"]),
-    (_printed("tau2_acc2"), ["τ2's θ̈2 term has m1"]),
-    (_rod_tau(link1_mass=m2), ["were right", "link 1 itself"]),
-    (_rod_tau(coriolis_factor=sp.S.Half), ["Coriolis term of τ1 is halved"]),
-    (_rod_tau(coriolis_factor=0), ["Coriolis term of τ1 is missing"]),
-    (_tau_rod().subs(g, sp.Symbol("g3")), ["g3"]),
-    (_tau_rod()[0], ["single formula"]),
+FRAGMENTS = {"slider": "turns with link 1", "coriolis": "product term of τ is half",
+             "centrifugal": "sign of the θ̇² term", "gravity": "gravity term of f"}
+
+
+@pytest.mark.parametrize("answer, left", [
+    (_rp(coriolis=1, centrifugal=1, slider=0), ["slider", "coriolis", "centrifugal"]),
+    (_rp(centrifugal=1), ["centrifugal"]),
+    (_rp(slider=0, gravity=sp.cos(th)), ["slider", "gravity"]),
+    (_rp(coriolis=1), ["coriolis"]),
 ])
-def test_rod_arm_rejects_mistakes_with_their_hint(answer, fragments):
-    fb = ex.rod_arm_misprints.check(answer)
+def test_rp_arm_partial_corrections_say_what_is_left(answer, left):
+    fb = ex.rp_arm_misprints.check(answer)
     assert not fb.passed
-    for fragment in fragments:
-        assert fragment in fb.message
+    assert f"you found {4 - len(left)} of the 4 errors" in fb.message
+    for key, fragment in FRAGMENTS.items():
+        assert (fragment in fb.message) == (key in left), (key, fb.message)
 
 
-def test_rod_arm_expected_is_the_general_model_for_uniform_rods():
-    arm = rd.models.planar_arm(2)
-    assert vanishes(arm.equations_of_motion.subs(ROD) - ex.rod_arm_misprints.expected())
-    assert vanishes(newton_euler_tau().subs(ROD) - ex.rod_arm_misprints.expected())
+@pytest.mark.parametrize("answer, fragment", [
+    (_rp(centrifugal=0), "belongs there"),
+    (_rp(coriolis=0), "belongs there"),
+    (_rp(gravity=-sp.sin(th)), "sign"),
+    (_rp().subs(th, th1), "does not know"),
+])
+def test_rp_arm_diagnoses_other_slips(answer, fragment):
+    fb = ex.rp_arm_misprints.check(answer)
+    assert not fb.passed and fragment in fb.message, fb.message
 
 
-def test_the_printed_equations_fail_the_physical_tests_the_exercise_names():
-    printed = _printed(*ALL)
-    acc = [a1, a2]
-    M_printed = sp.Matrix(2, 2, lambda i, j: printed[i].diff(acc[j]))
-    assert sp.expand(M_printed[0, 1] - M_printed[1, 0]) != 0          # not symmetric
-    assert printed[1].has(m1)                                          # τ2 depends on m1
-    velocity = printed.subs({a1: 0, a2: 0, g: 0, sp.Symbol("g2", positive=True): 0})
-    assert sp.expand(velocity.subs(m2, 0)) != sp.zeros(2, 1)           # survives m2 = 0
-    assert sp.Symbol("g2", positive=True) in printed.free_symbols
-    right = ex.rod_arm_misprints.expected()
-    assert not right[1].has(m1)
-    assert sp.expand(right.subs({a1: 0, a2: 0, g: 0}).subs(m2, 0)) == sp.zeros(2, 1)
+# -- 4.5 the torque on the tilted table ----------------------------------------------------------
+
+def test_tilted_torque_precision_and_rounding():
+    check = ex.tilted_torque.check
+    value = expected("tilted_torque")
+    assert check(5.97).passed and check(float(f"{value:.3g}")).passed and check(value).passed
+    assert check(5.966).passed
+    for off in (5.96, 5.98):                              # one unit off in the third figure
+        fb = check(off)
+        assert not fb.passed and fb.status == "incorrect"
+    fb = check(6.0)
+    assert not fb.passed and "rounded too coarsely" in fb.message
+    fb = check(-5.97)
+    assert not fb.passed and "sign" in fb.message
+    fb = check(sp.Float(5.97) * g)
+    assert not fb.passed and fb.status == "invalid" and "g" in fb.message
 
 
-def test_the_uniform_rod_arm_conserves_energy_and_matches_newton_euler_numerically():
-    P = {"m1": 2.0, "l1": 0.8, "r1": 0.4, "I1": 2.0 * 0.8**2 / 12,
-         "m2": 1.0, "l2": 0.6, "r2": 0.3, "I2": 1.0 * 0.6**2 / 12, "g": 9.81}
-    num = rd.models.planar_arm(2).numeric(P)
-    tr = rd.simulate(num, [0.4, 0.3], [0.0, 0.0], (0, 2))
-    assert np.max(np.abs(tr.energy - tr.energy[0])) < 1e-8
-    tau = ex.rod_arm_misprints.expected().xreplace(
-        {sp.Symbol(k, positive=True): v for k, v in P.items()})
-    rng = np.random.default_rng(1)
-    for _ in range(5):
-        q, qd, qdd = rng.uniform(-2, 2, (3, 2))
-        rates = {a1: qdd[0], a2: qdd[1], w1: qd[0], w2: qd[1]}   # derivatives before angles
-        value = tau.xreplace(rates).xreplace({th1: q[0], th2: q[1]})
-        expected = np.array([float(v) for v in value])
-        assert np.allclose(expected, newton_euler.inverse_dynamics(q, qd, qdd, P), rtol=1e-10)
-
-
-# -- the student review: the arm's symbols, θ1 in M, rows of 4.4 ----------------------------------
-
-def test_review_the_arm_symbols_give_ordinary_wrong_answers():
-    M = ex.mass_matrix.expected()
-    fb = ex.mass_matrix.check(M.subs(m2, m1))
-    assert fb.status == "incorrect" and "m1 appears where the mass m2 belongs" in fb.message
-    assert ex.mass_matrix.check(M + g * sp.ones(2, 2)).status == "incorrect"
-    fb = ex.mass_matrix.check(M + sp.cos(th1) * sp.ones(2, 2))
-    assert fb.diagnosis == "depends on θ1" and "M cannot depend on θ1" in fb.message
-    C = ex.coriolis_matrix.expected().copy()
-    C[1, 1] = I2 * w1
-    assert ex.coriolis_matrix.check(C).status == "incorrect"
-    G = ex.gravity_vector.expected()
-    assert "r1 appears where" in ex.gravity_vector.check(G.subs(r2, r1)).message
-
-
-def test_review_rod_arm_rows_and_equations():
-    R = ex.rod_arm_misprints.expected()
-    one = sp.Matrix([R[0], -R[1]])
-    assert ex.rod_arm_misprints.check(one).passed            # each row is its own equation
-    tau1, tau2 = sp.symbols("tau1 tau2")
-    assert ex.rod_arm_misprints.check([sp.Eq(tau1, R[0]), sp.Eq(tau2, R[1])]).passed
-    fb = ex.rod_arm_misprints.check([sp.Eq(tau1, R[0]), sp.Eq(tau2, 2 * R[1])])
-    assert not fb.passed and "row 2: twice" in fb.message
+def test_tilted_torque_degree_slip_is_named():
+    deg = [h for h in mistakes("tilted_torque") if "degrees" in h]
+    assert len(deg) == 2
+    for hint in deg:
+        fb = ex.tilted_torque.check(round(mistakes("tilted_torque")[hint], 3))
+        assert "radians" in fb.message
