@@ -224,3 +224,12 @@ def test_an_exercise_never_shows_its_answer_in_its_repr(tmp_path):
     assert repr(ex) == "<exercise 09.a: A title>"
     with pytest.raises(ExerciseError, match="Python identifier"):
         Formula(name="not valid", title="x", expected=m)
+
+
+def test_a_mistake_that_could_never_be_recognised_is_an_error_of_the_exercise():
+    wrong_shape = Formula(name="f", title="f", expected=m * g, mistakes={"a column": [m, g]})
+    assert "is not a formula of the expected answer's shape" in wrong_shape.check(m).message
+    blows_up = Function(name="f", title="f", expected=lambda x: x,
+                        arguments={"x": (0.5, 1.0)}, mistakes={"never finite": lambda x: x / 0.0})
+    fb = blows_up.check(lambda x: x)
+    assert fb.diagnosis == "misconfigured" and "'never finite'" in fb.message

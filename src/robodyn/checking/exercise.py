@@ -170,6 +170,17 @@ def _judge(key, answer):
                      "please tell the instructor.", status="invalid")
 
 
+def _shape_of(value):
+    """The shape of a formula answer as `compare` reads it (a scalar is (), a 1x1 too)."""
+    from .compare import _as_sympy, _shape
+
+    obj, problem = _as_sympy(value, "it")
+    if problem:
+        return None
+    shape = _shape(obj)
+    return () if shape == (1, 1) else shape
+
+
 class Formula(_Exercise):
     """An exercise whose answer is a formula: a sympy expression, a column or a matrix.
 
@@ -221,6 +232,11 @@ class Formula(_Exercise):
                     and all(isinstance(v, numbers.Real) for v in span) and span[0] < span[1]):
                 raise ExerciseError(f"{self.where()}: ranges[{name!r}] must be (low, high) "
                                     f"with low < high, got {span!r}")
+        shape = _shape_of(expected)
+        for hint, wrong in mistakes.items():
+            if _shape_of(wrong) != shape:  # it would never be recognised
+                raise ExerciseError(f"{self.where()}: the mistake {str(hint)[:50]!r}... is not "
+                                    "a formula of the expected answer's shape")
         try:
             key = FormulaKey.build(expected, mistakes, self.up_to_sign, self.rtol,
                                    self.samples, seed, _value(self.symbols), self.up_to_factor,
@@ -514,8 +530,11 @@ class FunctionKey:
         wrong = []
         for hint, fn in mistakes.items():
             values = np.array([_call(fn, row) for row in inputs])
-            if values.shape == expected.shape and np.all(np.isfinite(values)):
-                wrong.append((hint, values))
+            if values.shape != expected.shape or not np.all(np.isfinite(values)):
+                # a mistake that cannot be told at the points would be dropped unseen
+                raise ValueError(f"the mistake {str(hint)[:50]!r}... is not finite, or not of "
+                                 "the expected function's size, at the points")
+            wrong.append((hint, values))
         return cls({a: list(map(float, arguments[a])) for a in names}, inputs, expected,
                    wrong, rtol)
 
