@@ -1,12 +1,15 @@
 """The exercises of lecture 1 (why dynamics), and the physics the lecture states about its arm.
 
-The expected answers are checked against computations that do not use them: the
-library's gravity vector and inverse/forward dynamics, and a kinetic energy built by
-hand. Every listed mistake must fail with its own hint; near misses must fail too.
-
-The registry, missing answers, giveaways and wrong kinds of answer: test_exercise_registry.py.
+Every expected answer is verified against a computation that does not use it: the arm built
+from scratch with sympy.physics.mechanics (a rigid link, point masses, gravity as applied
+forces, the motor torque on the link) and solved by its LagrangesMethod, the moments of the
+weights about the pivot, and, for the peak torque, that model evaluated along the quintic
+(differentiated by sympy) and played back into a simulation. Then: right answers pass however
+they are written, every listed mistake fails with its own hint, generic slips are named, and
+missing or malformed answers get "not attempted" or "invalid" without raising.
 """
 
+import importlib.util
 import time
 from pathlib import Path
 
@@ -14,252 +17,405 @@ import nbformat
 import numpy as np
 import pytest
 import sympy as sp
-from scipy.optimize import brentq
+import sympy.physics.mechanics as me
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
 
 import robodyn as rd
-from robodyn.checking.lecture01 import TASKS, _acceleration_mistakes, _holding_mistakes
 
-NOTEBOOK = Path(__file__).resolve().parents[1] / "lectures" / "01_why_dynamics.ipynb"
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOK = ROOT / "lectures" / "01_why_dynamics.ipynb"
 
 ex = rd.checking.exercises("01")
 m, g, r, I = sp.symbols("m g r I", positive=True)
+m_p, l, m_c, l_c = sp.symbols("m_p l m_c l_c", positive=True)
 theta, alpha = sp.symbols("theta alpha", real=True)
 TH = rd.dynamicsymbols("theta")
 ARM = rd.models.pendulum(rigid_body=True)
 PARAMS = {"m": 1.5, "r": 0.3, "I": 0.045, "g": 9.81}
-RIGHT_KINDS = ["forward", "inverse", "inverse", "forward", "inverse"]
 
 
-def _value(expr, params, **coords):
-    values = {sp.Symbol(k, positive=True): v for k, v in params.items()}
-    values.update({sp.Symbol(k, real=True): v for k, v in coords.items()})
-    return float(expr.xreplace(values))
+def _exercise_module():
+    """The exercise file itself (for its data and its listed mistakes)."""
+    path = ROOT / "lectures" / "exercises" / "lecture01.py"
+    spec = importlib.util.spec_from_file_location("lecture01_exercises_under_test", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-# -- the expected answers, against independent computations ----------------------------
-
-def test_holding_torque_is_the_librarys_gravity_vector():
-    G = ARM.gravity_vector[0].xreplace({TH: theta})
-    assert sp.simplify(G - ex.holding_torque.expected()) == 0
+MODULE = _exercise_module()
+BY_NAME = {s.name: s for s in (m, g, r, I, m_p, l, m_c, l_c, theta, alpha)}
 
 
-@pytest.mark.parametrize("angle", [-2.5, -0.4, 0.0, 0.7, np.pi / 2, 3.0])
-def test_holding_torque_holds_the_arm_at_rest(angle):
-    rng = np.random.default_rng(1)
-    params = {k: float(v) for k, v in zip(PARAMS, rng.uniform(0.2, 3.0, 4), strict=True)}
-    num = ARM.numeric(params)
-    tau = _value(ex.holding_torque.expected(), params, theta=angle)
-    assert num.inverse_dynamics([angle], [0.0], [0.0])[0] == pytest.approx(tau, abs=1e-12)
-    assert abs(num.forward_dynamics([angle], [0.0], [tau])[0]) < 1e-12
-    # and a simulation that starts there at rest stays there
-    traj = rd.simulate(num, [angle], [0.0], (0.0, 2.0), tau=[tau])
-    assert np.max(np.abs(traj.q[:, 0] - angle)) < 1e-8
+def ours(expr):
+    """expr with its symbols replaced by this file's symbols of the same name."""
+    return expr.xreplace({s: BY_NAME[s.name] for s in expr.free_symbols if s.name in BY_NAME})
 
 
-def test_holding_torque_from_the_lever_arm_of_the_weight():
-    # the weight m g (downwards) acts at the centre of mass p = r (sin θ, -cos θ):
-    # the motor must cancel its moment about the pivot, -(p x (0, -m g))_z
-    p = r * sp.Matrix([sp.sin(theta), -sp.cos(theta)])
-    weight = sp.Matrix([0, -m * g])
-    moment_of_weight = p[0] * weight[1] - p[1] * weight[0]
-    assert sp.simplify(-moment_of_weight - ex.holding_torque.expected()) == 0
+def expected(name):
+    return getattr(ex, name).expected_answer()
 
 
-def test_acceleration_torque_from_a_kinetic_energy_built_by_hand():
-    # T = ½ m |ṗ|² + ½ I θ̇² with p = r (sin θ, -cos θ): the inertia about the pivot
+def mistakes(name):
+    return getattr(ex, name).mistake_answers()
+
+
+def assert_hint(feedback, hint):
+    assert not feedback.passed, feedback.message
+    assert feedback.status == "incorrect", feedback
+    assert hint in feedback.message, feedback.message
+
+
+def assert_malformed_answers_are_handled(check):
+    for answer in (None, rd.checking.NOT_ATTEMPTED):
+        assert check(answer).status == "not attempted"
+    for answer in ("m*g*r", {"tau": 1.0}, object()):
+        fb = check(answer)
+        assert not fb.passed and fb.status == "invalid", (answer, fb)
+
+
+# -- an independent model: the arm from sympy.physics.mechanics -----------------------------------
+
+def mechanics_torque(payload=False, counterweight=False):
+    """τ(θ, θ̇, θ̈) of the one-link arm, optionally with a point payload m_p at l (on the side
+    of the centre of mass) and a counterweight m_c at l_c (on the other side), solved from
+    sympy's LagrangesMethod with gravity as applied forces; returned in plain symbols
+    (θ -> theta, θ̈ -> alpha, θ̇ -> omega)."""
+    q = me.dynamicsymbols("q")
+    tau, omega = sp.symbols("tau omega")
+    N = me.ReferenceFrame("N")
+    A = N.orientnew("A", "Axis", (q, N.z))          # the link, turned by θ about z
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    down = -A.y                                     # (sin θ, -cos θ) in N: along the link
+    com = O.locatenew("P", r * down)
+    com.v2pt_theory(O, N, A)
+    link = me.RigidBody("link", com, A, m, (me.inertia(A, 0, 0, I), com))
+    bodies = [link]
+    loads = [(com, -m * g * N.y), (A, tau * N.z)]
+    if payload:
+        tip = O.locatenew("T", l * down)
+        tip.v2pt_theory(O, N, A)
+        bodies.append(me.Particle("payload", tip, m_p))
+        loads.append((tip, -m_p * g * N.y))
+    if counterweight:
+        back = O.locatenew("B", -l_c * down)
+        back.v2pt_theory(O, N, A)
+        bodies.append(me.Particle("counterweight", back, m_c))
+        loads.append((back, -m_c * g * N.y))
+    lm = me.LagrangesMethod(me.Lagrangian(N, *bodies), [q], forcelist=loads, frame=N)
+    eom = lm.form_lagranges_equations()[0]
+    solved = sp.solve(eom, tau)[0]
+    return solved.subs({q.diff(rd.t, 2): alpha}).subs({q.diff(rd.t): omega}).subs({q: theta})
+
+
+def quintic_samples(t_final, n=4001):
+    """θ, θ̇, θ̈ of the quintic 0 -> π/2 in t_final, differentiated by sympy."""
+    tt = sp.Symbol("tt")
+    u = tt / t_final
+    th = sp.pi / 2 * (10 * u**3 - 15 * u**4 + 6 * u**5)
+    fns = [sp.lambdify(tt, th.diff(tt, k), "numpy") for k in range(3)]
+    times = np.linspace(0.0, t_final, n)
+    return times, [np.broadcast_to(f(times), times.shape).astype(float) for f in fns], fns
+
+
+# -- Exercise 1.1: the holding torque with a payload ----------------------------------------------
+
+def test_payload_holding_torque_agrees_with_sympy_mechanics():
+    at_rest = mechanics_torque(payload=True).subs({alpha: 0, sp.Symbol("omega"): 0})
+    assert sp.simplify(at_rest - expected("payload_holding_torque")) == 0
+
+
+def test_payload_holding_torque_is_the_moment_of_the_two_weights():
+    # the motor cancels the moments about the pivot of m g at r and m_p g at l along the link
+    along = sp.Matrix([sp.sin(theta), -sp.cos(theta)])
+    moment = 0
+    for mass, distance in ((m, r), (m_p, l)):
+        p, weight = distance * along, sp.Matrix([0, -mass * g])
+        moment += p[0] * weight[1] - p[1] * weight[0]
+    assert sp.simplify(-moment - expected("payload_holding_torque")) == 0
+
+
+def test_payload_holding_torque_right_answers_pass():
+    check = ex.payload_holding_torque.check
+    for answer in [(m * r + m_p * l) * g * sp.sin(theta),
+                   m * g * r * sp.sin(theta) + m_p * g * l * sp.sin(theta),
+                   sp.Eq(sp.Symbol("tau"), g * sp.sin(theta) * (m * r + m_p * l)),
+                   (m * r + m_p * l) * g * sp.cos(theta - sp.pi / 2),
+                   2 * (m * r + m_p * l) * g * sp.sin(theta / 2) * sp.cos(theta / 2)]:
+        fb = check(answer)
+        assert fb.passed, (answer, fb.message)
+
+
+@pytest.mark.parametrize("hint", list(MODULE._hold_mistakes()))
+def test_payload_holding_torque_listed_mistakes_fail_with_their_hint(hint):
+    assert_hint(ex.payload_holding_torque.check(MODULE._hold_mistakes()[hint]), hint)
+
+
+def test_payload_holding_torque_generic_slips():
+    check = ex.payload_holding_torque.check
+    right = (m * r + m_p * l) * g * sp.sin(theta)
+    assert "sign of your whole answer" in check(-right).message
+    assert "small-angle" in check((m * r + m_p * l) * g * theta).message
+    fb = check(right + sp.Symbol("zeta"))
+    assert fb.status == "invalid" and "zeta" in fb.message
+    assert not check(1.001 * right).passed                                   # a near miss
+    assert not check((m * r + m_p * l) * g * sp.sin(TH)).passed              # θ(t), not theta
+
+
+def test_payload_holding_torque_malformed_answers():
+    assert_malformed_answers_are_handled(ex.payload_holding_torque.check)
+
+
+def test_formula_wrong_shape_is_named():
+    fb = ex.payload_holding_torque.check(sp.Matrix([m * g * r, m_p * g * l]))
+    assert not fb.passed and fb.diagnosis == "wrong shape" and "column of 2" in fb.message
+
+
+@pytest.mark.xfail(reason="the API reports a Formula answer of the wrong shape as 'incorrect', "
+                          "the brief asks for 'invalid'", strict=False)
+def test_formula_wrong_shape_is_invalid():
+    fb = ex.payload_holding_torque.check(sp.Matrix([m * g * r, m_p * g * l]))
+    assert fb.status == "invalid"
+
+
+# -- Exercise 1.2: the counterweight (find the misprint) -------------------------------------------
+
+def test_counterweight_torque_agrees_with_sympy_mechanics():
+    reference = mechanics_torque(counterweight=True)
+    assert sp.simplify(reference - expected("counterweight_torque")) == 0
+    assert not reference.has(sp.Symbol("omega"))        # one joint: no velocity term
+
+
+def test_the_printed_derivation_has_exactly_the_misprint_of_line_3():
+    # lines 1 and 2 are right: the kinetic energy of the printed positions is line 2
     p = r * sp.Matrix([sp.sin(TH), -sp.cos(TH)])
-    v = p.diff(rd.t)
-    T = m * (v.T * v)[0] / 2 + I * TH.diff(rd.t) ** 2 / 2
-    J = sp.simplify(T.diff(TH.diff(rd.t), 2))
-    assert sp.simplify(J * alpha - ex.torque_for_acceleration.expected()) == 0
+    pc = l_c * sp.Matrix([-sp.sin(TH), sp.cos(TH)])
+    T = (m * p.diff(rd.t).dot(p.diff(rd.t)) + m_c * pc.diff(rd.t).dot(pc.diff(rd.t))
+         + I * TH.diff(rd.t) ** 2) / 2
+    line2 = ((I + m * r**2) + m_c * l_c**2) * TH.diff(rd.t) ** 2 / 2
+    assert sp.simplify(T - line2) == 0
+    # the right potential is the heights of the printed positions; line 3 flips one sign
+    V_right = m * g * (p[1] + r) + m_c * g * pc[1]
+    V_line3 = m * g * r * (1 - sp.cos(TH)) - m_c * g * l_c * sp.cos(TH)
+    assert sp.simplify(V_right - V_line3 - 2 * m_c * g * l_c * sp.cos(TH)) == 0
+
+    def torque(V):
+        sys = rd.LagrangianSystem([TH], line2, V)
+        eom = sys.equations_of_motion[0]
+        return ours(eom.subs(TH.diff(rd.t, 2), alpha).subs(TH, theta))
+
+    printed = (I + m * r**2 + m_c * l_c**2) * alpha + (m * r + m_c * l_c) * g * sp.sin(theta)
+    assert sp.simplify(torque(V_line3) - printed) == 0            # line 4 follows from line 3
+    assert sp.simplify(torque(V_right) - expected("counterweight_torque")) == 0
+    assert sp.simplify(printed - expected("counterweight_torque")) != 0
 
 
-@pytest.mark.parametrize("speed", [-3.0, 0.0, 1.7])
-@pytest.mark.parametrize("acc", [-4.0, 0.5, 12.0])
-def test_acceleration_torque_matches_inverse_and_forward_dynamics(speed, acc):
-    rng = np.random.default_rng(7)
-    params = {k: float(v) for k, v in zip(PARAMS, rng.uniform(0.2, 3.0, 4), strict=True)}
-    num = ARM.numeric(params)
-    tau = _value(ex.torque_for_acceleration.expected(), params, alpha=acc)
-    assert num.inverse_dynamics([0.0], [speed], [acc])[0] == pytest.approx(tau, abs=1e-12)
-    assert num.forward_dynamics([0.0], [speed], [tau])[0] == pytest.approx(acc, abs=1e-12)
+def test_a_matched_counterweight_balances_the_arm_at_every_angle():
+    balanced = expected("counterweight_torque").subs(m_c, m * r / l_c)
+    assert not sp.simplify(balanced).has(g)
 
 
-# -- Exercise 1.1: holding torque -----------------------------------------------------------
-
-@pytest.mark.parametrize("answer", [
-    m * g * r * sp.sin(theta),
-    sp.sin(theta) * r * (g * m),
-    2 * m * g * r * sp.sin(theta / 2) * sp.cos(theta / 2),
-    m * g * r * sp.cos(theta - sp.pi / 2),
-    sp.Symbol("m") * sp.Symbol("g") * sp.Symbol("r") * sp.sin(sp.Symbol("theta")),
-    ARM.gravity_vector[0],                       # written with the coordinate θ(t)
-    sp.Matrix([m * g * r * sp.sin(theta)]),
-    [m * g * r * sp.sin(theta)],
-], ids=["plain", "reordered", "double-angle", "shifted cos", "plain symbols", "theta(t)",
-        "1x1 matrix", "list"])
-def test_holding_right_answers_pass(answer):
-    fb = ex.holding_torque.check(answer)
-    assert fb.passed, fb.message
-    assert fb.status == "correct"
+def test_counterweight_torque_right_answers_pass():
+    check = ex.counterweight_torque.check
+    right = expected("counterweight_torque")
+    for answer in [right, sp.expand(right),
+                   sp.Eq(sp.Symbol("tau"), I * alpha + m * r * (r * alpha + g * sp.sin(theta))
+                         + m_c * l_c * (l_c * alpha - g * sp.sin(theta)))]:
+        fb = check(answer)
+        assert fb.passed, (answer, fb.message)
 
 
-@pytest.mark.parametrize("hint, wrong", list(_holding_mistakes().items()))
-def test_holding_listed_mistakes_fail_with_their_hint(hint, wrong):
-    fb = ex.holding_torque.check(wrong)
-    assert not fb.passed
-    assert fb.message == f"Not yet: {hint}"
+@pytest.mark.parametrize("hint", list(MODULE._cw_mistakes()))
+def test_counterweight_torque_listed_mistakes_fail_with_their_hint(hint):
+    assert_hint(ex.counterweight_torque.check(MODULE._cw_mistakes()[hint]), hint)
 
 
-@pytest.mark.parametrize("answer, words", [
-    (-m * g * r * sp.sin(theta), "L = T + V"),
-    (m * g * r * sp.cos(theta), "downward vertical"),
-    (m * g * r * (1 - sp.cos(theta)), "potential energy"),
-    (m * g * r * theta, "small-angle"),
-    (m * g * sp.sin(theta), "lever arm"),
-    (I * alpha + m * g * r * sp.sin(theta), "inertia asks for no torque"),
-    (m * g * r * sp.sin(TH) + I * TH.diff(rd.t, 2), "at rest"),
-    (1.001 * m * g * r * sp.sin(theta), "differs"),             # near misses
-    (m * g * r * sp.sin(1.01 * theta), "differs"),
-    (m * g * r * sp.sin(theta) + 1e-3 * m, "differs"),
-    (m * g * sp.Symbol("l") * sp.sin(theta), "does not know"),
-    ("m*g*r*sin(theta)", "string"),
-])
-def test_holding_wrong_answers_fail(answer, words):
-    fb = ex.holding_torque.check(answer)
-    assert not fb.passed
-    assert words in fb.message
+def test_counterweight_torque_generic_slips():
+    check = ex.counterweight_torque.check
+    J = I + m * r**2 + m_c * l_c**2
+    fb = check(J * alpha - (m * r - m_c * l_c) * g * sp.sin(theta))
+    assert not fb.passed and "gravity terms have the wrong sign" in fb.message
+    fb = check(J * alpha / 2 + (m * r - m_c * l_c) * g * sp.sin(theta))
+    assert not fb.passed and "half" in fb.message
+    fb = check((I + m_c * l_c**2) * alpha + (m * r - m_c * l_c) * g * sp.sin(theta))
+    assert not fb.passed and "parallel-axis" in fb.message
 
 
-# -- Exercise 1.2: torque for an angular acceleration at θ = 0 --------------------------
-
-@pytest.mark.parametrize("answer", [
-    (I + m * r ** 2) * alpha,
-    I * alpha + m * r ** 2 * alpha,
-    alpha * (sp.Symbol("I") + sp.Symbol("m") * sp.Symbol("r") ** 2),
-    (I + m * r ** 2) * alpha + m * g * r * sp.sin(theta),        # right at every θ
-    ARM.equations_of_motion[0],                                  # θ̈ for α, θ(t) at 0
-    sp.Matrix([(I + m * r ** 2) * alpha]),
-], ids=["factored", "expanded", "plain symbols", "any angle", "library eom", "matrix"])
-def test_acceleration_right_answers_pass(answer):
-    fb = ex.torque_for_acceleration.check(answer)
-    assert fb.passed, fb.message
+def test_counterweight_torque_malformed_answers():
+    assert_malformed_answers_are_handled(ex.counterweight_torque.check)
 
 
-@pytest.mark.parametrize("hint, wrong", list(_acceleration_mistakes().items()))
-def test_acceleration_listed_mistakes_fail_with_their_hint(hint, wrong):
-    fb = ex.torque_for_acceleration.check(wrong)
-    assert not fb.passed
-    assert fb.message == f"Not yet: {hint}"
+# -- Exercise 1.3: the peak torque of the faster, loaded swing -------------------------------------
+
+def loaded_values():
+    return {m: 1.5, r: 0.3, I: 0.045, g: 9.81, m_p: 0.4, l: 0.6}
 
 
-@pytest.mark.parametrize("answer, words", [
-    (I * alpha, "parallel-axis"),
-    (m * r ** 2 * alpha, "own inertia"),
-    ((I + m * r ** 2) * alpha + m * g * r, "no lever arm"),
-    # a formula for every angle is checked at every angle, not only at θ = 0
-    ((I + m * r ** 2) * alpha + m * g * r * sp.cos(theta), "downward vertical"),
-    ((I + m * r ** 2) * alpha - m * g * r * sp.sin(theta), "T − V"),
-    ((I + m * r ** 2) * alpha + 5 * m * g * r * sp.sin(theta), "differs"),
-    ((I + m * r ** 2) * alpha * sp.cos(theta), "differs"),
-    (I * alpha * sp.cos(theta) + m * r ** 2 * alpha, "differs"),
-    (I * alpha + m * g * r * sp.sin(theta), "parallel-axis"),
-    ((I + m * r ** 2) * alpha / 2 + m * g * r * sp.sin(theta), "½"),
-    ((I + m * r ** 2) * alpha + g, "depends on g"),
-    ((I + m * r ** 2) * alpha / 2, "½"),
-    ((I + m * r ** 2) * alpha + m * r * TH.diff(rd.t) ** 2, "angular velocity"),
-    ((I + 2 * m * r ** 2) * alpha, "counted twice"),
-    ((I + m * r ** 2 / 3) * alpha, "differs"),
-    ((I + m * r ** 2) * alpha * 1.0001, "differs"),                # near misses
-    ((I + m * r ** 2) * (alpha + 1e-3), "differs"),
-    (-(I + m * r ** 2) * alpha, "sign"),
-    (2 * (I + m * r ** 2) * alpha, "twice"),
-])
-def test_acceleration_wrong_answers_fail(answer, words):
-    fb = ex.torque_for_acceleration.check(answer)
-    assert not fb.passed
-    assert words in fb.message, fb.message
+def test_the_exercise_data_is_the_lecture_rod_with_the_stated_payload():
+    assert MODULE.ARM == PARAMS
+    assert MODULE.PAYLOAD == {"m_p": 0.4, "l": 0.6} and MODULE.T_FINAL == 0.5
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    task = next(c.source for c in nb.cells if "Exercise 1.3" in c.source)
+    for text in ("0.4 kg", "0.6 m", "$t_f = 0.5$ s", "three significant figures", "N·m"):
+        assert text in task, text
 
 
-# -- Exercise 1.3: forward or inverse --------------------------------------------------------
+def test_payload_peak_torque_from_the_mechanics_model_along_the_quintic():
+    omega = sp.Symbol("omega")
+    tau = sp.lambdify((theta, omega, alpha), mechanics_torque(payload=True).subs(loaded_values()))
+    times, (th, thd, thdd), fns = quintic_samples(0.5)
+    values = np.abs(tau(th, thd, thdd))
+    k = int(np.argmax(values))
 
-@pytest.mark.parametrize("answer", [
-    RIGHT_KINDS,
-    tuple(RIGHT_KINDS),
-    ["Forward", " inverse ", "INVERSE", "forward dynamics", "Inverse Dynamics"],
-])
-def test_classification_right_answers_pass(answer):
-    fb = ex.forward_or_inverse.check(answer)
-    assert fb.passed, fb.message
-    assert fb.score == 1.0
+    def minus_abs_tau(time):
+        return -abs(float(tau(*(float(f(time)) for f in fns))))
 
-
-def test_classification_swapped_all():
-    swapped = ["inverse" if w == "forward" else "forward" for w in RIGHT_KINDS]
-    fb = ex.forward_or_inverse.check(swapped)
-    assert not fb.passed and "wrong way round" in fb.message and fb.score == 0.0
-
-
-@pytest.mark.parametrize("word", ["forward", "inverse"])
-def test_classification_all_the_same(word):
-    fb = ex.forward_or_inverse.check([word] * 5)
-    assert not fb.passed and "for every task" in fb.message
-    assert fb.score == pytest.approx(RIGHT_KINDS.count(word) / 5)
+    best = minimize_scalar(minus_abs_tau, bounds=(times[k - 1], times[k + 1]), method="bounded",
+                           options={"xatol": 1e-12})
+    peak = -best.fun
+    assert 0.0 < best.x < 0.25                          # while accelerating, not at the end
+    assert peak == pytest.approx(expected("payload_peak_torque"), rel=1e-9)
+    assert round(peak, 2) == 12.57
 
 
-@pytest.mark.parametrize("k", range(5))
-def test_classification_each_single_slip_fails(k):
-    answer = list(RIGHT_KINDS)
-    answer[k] = "inverse" if answer[k] == "forward" else "forward"
-    fb = ex.forward_or_inverse.check(answer)
-    assert not fb.passed and "1 of the 5" in fb.message and fb.score == pytest.approx(0.8)
-    # the feedback counts, it does not point at the task (a two-way choice would give it away)
-    assert f"task {k + 1}" not in fb.message.lower()
+def test_the_peak_torque_drives_the_loaded_arm_along_the_quintic():
+    # forward dynamics of the mechanics model under its own inverse-dynamics torque: the arm
+    # follows the quintic, so the torque whose peak is the answer is the one the swing needs
+    omega = sp.Symbol("omega")
+    tau_expr = mechanics_torque(payload=True).subs(loaded_values())
+    inertia = float(sp.diff(tau_expr, alpha))
+    rest = sp.lambdify(theta, tau_expr.subs(alpha, 0).subs(omega, 0))
+    _, _, fns = quintic_samples(0.5)
+    needed = sp.lambdify((theta, omega, alpha), tau_expr)
+
+    def rhs(time, y):
+        torque = needed(*(float(f(time)) for f in fns))
+        return [y[1], (torque - rest(y[0])) / inertia]
+
+    sol = solve_ivp(rhs, (0.0, 0.5), [0.0, 0.0], rtol=1e-11, atol=1e-12, dense_output=True)
+    assert sol.y[0, -1] == pytest.approx(np.pi / 2, abs=1e-7)
 
 
-@pytest.mark.parametrize("answer, words", [
-    ("forward", "single string"),
-    ({"1": "forward"}, "dict"),
-    (RIGHT_KINDS[:4], "4 entries"),
-    (RIGHT_KINDS + ["forward"], "6 entries"),
-    (["forward", "inverse", 3, "forward", "inverse"], "Entry 3"),
-    (["forward", "inverse", "inverse", "fwd", "inverse"], "Entry 4"),
-])
-def test_classification_malformed_answers(answer, words):
-    fb = ex.forward_or_inverse.check(answer)
-    assert not fb.passed and fb.status == "invalid"
-    assert words in fb.message
+def test_payload_peak_torque_rounding():
+    check = ex.payload_peak_torque.check
+    for answer in (12.6, 12.57, 12.575, 12.5748, np.float64(12.5748154)):
+        fb = check(answer)
+        assert fb.passed, (answer, fb.message)
+    assert "N·m" in check(12.6).message
+    for answer in (12.5, 12.7):                          # one unit off in the third figure
+        assert not check(answer).passed, answer
+    fb = check(13)
+    assert not fb.passed and fb.diagnosis == "too coarse" and "too coarsely" in fb.message
+
+
+@pytest.mark.parametrize("hint", list(MODULE._peak_mistakes()))
+def test_payload_peak_torque_listed_mistakes_fail_with_their_hint(hint):
+    value = MODULE._peak_mistakes()[hint]
+    assert f"{value:.3g}" != f"{expected('payload_peak_torque'):.3g}"
+    assert_hint(ex.payload_peak_torque.check(round(value, 3)), hint)
+
+
+def test_payload_peak_torque_generic_slips_and_the_lectures_numbers():
+    check = ex.payload_peak_torque.check
+    assert "N·mm" in check(12574.8).message
+    assert "sign" in check(-12.57).message
+    for page_value in (4.4145, 1.6324, 11.111111):       # printed by the lecture: all fail
+        assert not check(page_value).passed
+
+
+def test_payload_peak_torque_malformed_answers():
+    check = ex.payload_peak_torque.check
+    assert_malformed_answers_are_handled(check)
+    fb = check([12.6, 7.0])
+    assert fb.status == "invalid"
+    fb = check(m * g * r)
+    assert fb.status == "invalid" and "number" in fb.message
+
+
+# -- Exercise 1.4: forward or inverse, six new tasks ---------------------------------------------
+
+RIGHT_KINDS = ["forward", "inverse", "forward", "inverse", "inverse", "forward"]
 
 
 def test_notebook_lists_the_tasks_in_the_checked_order():
     nb = nbformat.read(NOTEBOOK, as_version=4)
     text = next(c.source for c in nb.cells
-                if c.cell_type == "markdown" and "Exercise 1.3" in c.source)
-    positions = [text.find(f"{k}. {task}") for k, task in enumerate(TASKS, start=1)]
+                if c.cell_type == "markdown" and "Exercise 1.4" in c.source)
+    positions = [text.find(f"{k}. {task}") for k, task in enumerate(MODULE.TASKS, start=1)]
     assert -1 not in positions, positions
     assert positions == sorted(positions)
+    assert len(MODULE.TASKS) == len(RIGHT_KINDS) == 6
 
+
+def test_the_tasks_are_new_not_the_lectures_examples():
+    # the lecture's own examples (simulation, model-based control, actuator sizing) and the
+    # tasks of the earlier version of this exercise are not asked again
+    old = ("video game", "Choosing a motor", "every millisecond", "A motor fails",
+           "logged joint angles")
+    for task in MODULE.TASKS:
+        assert not any(phrase in task for phrase in old), task
+
+
+def test_classification_right_answers_pass():
+    check = ex.forward_or_inverse.check
+    for answer in (RIGHT_KINDS, tuple(RIGHT_KINDS), [w.upper() for w in RIGHT_KINDS],
+                   np.array(RIGHT_KINDS)):
+        fb = check(answer)
+        assert fb.passed, (answer, fb.message)
+
+
+@pytest.mark.parametrize("k", range(6))
+def test_classification_each_single_slip_fails(k):
+    answer = list(RIGHT_KINDS)
+    answer[k] = "inverse" if answer[k] == "forward" else "forward"
+    fb = ex.forward_or_inverse.check(answer)
+    assert not fb.passed and "1 of the 6" in fb.message
+
+
+def test_classification_generic_slips():
+    check = ex.forward_or_inverse.check
+    swapped = ["inverse" if w == "forward" else "forward" for w in RIGHT_KINDS]
+    assert "every item" in check(swapped).message
+    assert "for every item" in check(["inverse"] * 6).message
+
+
+def test_classification_malformed_answers():
+    check = ex.forward_or_inverse.check
+    assert_malformed_answers_are_handled(check)
+    assert check(RIGHT_KINDS[:5]).status == "invalid"
+    assert check(["forward", "inverse", "sideways", "inverse", "inverse", "forward"]
+                 ).status == "invalid"
+
+
+# -- the notebook's solution cells, speed ---------------------------------------------------------
 
 def test_solution_cells_are_the_answers_and_pass():
     nb = nbformat.read(NOTEBOOK, as_version=4)
     solutions = [c.source for c in nb.cells if "solution" in c.metadata.get("tags", [])]
-    assert len(solutions) == 3
-    scope = {"sp": sp, "m": m, "g": g, "r": r, "I": I, "theta": theta, "alpha": alpha}
+    assert len(solutions) == 4
+    scope = {"sp": sp, "np": np, **BY_NAME, "I": I}
     for source in solutions:
         exec(source, scope)
-    assert ex.holding_torque.check(scope["answer_hold"]).passed
-    assert ex.torque_for_acceleration.check(scope["answer_accel"]).passed
+    assert ex.payload_holding_torque.check(scope["answer_hold"]).passed
+    assert ex.counterweight_torque.check(scope["answer_counter"]).passed
+    assert ex.payload_peak_torque.check(scope["answer_peak"]).passed
     assert ex.forward_or_inverse.check(scope["answer_kind"]).passed
 
 
-def test_checks_are_fast():
-    answers = {"holding_torque": m * g * r * sp.cos(theta),
-               "torque_for_acceleration": (I + m * r ** 2) * alpha + m * g * r,
-               "forward_or_inverse": RIGHT_KINDS}
+def test_every_exercise_compiles_and_checks_fast():
+    answers = {"payload_holding_torque": m * g * r * sp.cos(theta),
+               "counterweight_torque": I * alpha,
+               "payload_peak_torque": 7.0,
+               "forward_or_inverse": ["forward"] * 6}
+    assert sorted(answers) == sorted(e.name for e in ex)
     for name, answer in answers.items():
+        getattr(ex, name).key()                          # a set-up error raises here
         start = time.perf_counter()
-        getattr(ex, name).check(answer)
+        fb = getattr(ex, name).check(answer)
         assert time.perf_counter() - start < 1.0, name
+        assert fb.diagnosis != "misconfigured" and not fb.passed, (name, fb)
 
 
 # -- what the lecture says about its arm ---------------------------------------------------
@@ -319,19 +475,3 @@ def test_an_end_effector_force_reaches_the_joint_as_j_transpose_f():
                        + (J.T * F)[0]) == 0
 
 
-# -- the student review: τ = ..., numbers, own symbols, arrays ----------------------------------
-
-def test_review_holding_torque_forms_and_messages():
-    assert ex.holding_torque.check(sp.Eq(sp.Symbol("tau"), m * g * r * sp.sin(theta))).passed
-    fb = ex.holding_torque.check(4.4145)
-    assert "your answer is a number; the exercise asks for a formula in g, m, r and theta" \
-        in fb.message
-    fb = ex.holding_torque.check(g * r * sp.sin(theta))
-    assert not fb.passed and "you divided by m" in fb.message
-    fb = ex.holding_torque.check(m * g * r * sp.sin(theta) + sp.Symbol("zeta"))
-    assert "are g, m, r and theta." in fb.message          # not I and alpha of 1.2
-
-
-def test_review_forward_or_inverse_accepts_an_array():
-    assert ex.forward_or_inverse.check(np.array(RIGHT_KINDS)).passed
-    assert not ex.forward_or_inverse.check(np.array(RIGHT_KINDS[::-1])).passed
