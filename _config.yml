@@ -44,6 +44,8 @@ sphinx:
     solutions: book/_ext      # cells tagged `solution` folded behind "Show solution"
     pagefix: book/_ext        # drops duplicated inline scripts (a console error otherwise)
   config:
+    html_static_path: ["book/_static"]
+    html_css_files: ["robodyn.css"]   # long formulas and outputs scroll on their own
     # widgets are live in a kernel only; the static page shows the PNG that the
     # explorer puts beside its widget view (and no widget script is loaded)
     nb_mime_priority_overrides: [["html", "application/vnd.jupyter.widget-view+json", null]]

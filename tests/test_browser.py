@@ -11,7 +11,10 @@ For every page of the built book (``_build/html``, and the student build
 - no console error, no uncaught exception, no failed load;
 - every image (and video/animation source) is present and decodes;
 - every internal link resolves: its file exists and its #fragment is an id there;
-- no widget view is left for a CDN to fill (the explorer shows its PNG).
+- no widget view is left for a CDN to fill (the explorer shows its PNG);
+- nothing is cut off: at 1280x800 and at 390x844, no formula, code cell, output, table or
+  image is wider than its container without a scroll bar of its own; and a screenshot
+  of every page at both widths is saved under ``_build/screenshots/<edition>/``.
 
 Run after the book is built (``make test`` does). Chromium is looked for as
 ``chromium`` (or $ROBODYN_CHROMIUM); when it is missing and ROBODYN_INSTALL_CHROMIUM=1
@@ -267,6 +270,62 @@ _INSPECT = r"""(() => {
 })()"""
 
 
+# Runs in the page: the elements wider than their place with no scroll bar of their own.
+_OVERFLOW = r"""(() => {
+  const column = document.querySelector('article.bd-article') || document.querySelector('main')
+      || document.body;
+  const edge = Math.min(column.getBoundingClientRect().right, window.innerWidth) + 1;
+  const scrolls = e => ['auto', 'scroll'].includes(getComputedStyle(e).overflowX);
+  const held = e => {  // inside something that scrolls and itself stays in the column
+    for (let a = e.parentElement; a && a !== document.body; a = a.parentElement)
+      if (scrolls(a) && a.getBoundingClientRect().right <= edge) return true;
+    return false;
+  };
+  const what = e => e.tagName.toLowerCase() + (e.className && typeof e.className === 'string'
+      ? '.' + e.className.trim().split(/\s+/)[0] : '') + ' "'
+      + (e.textContent || e.getAttribute('alt') || '').replace(/\s+/g, ' ').trim().slice(0, 50)
+      + '"';
+  const out = [];
+  const items = column.querySelectorAll('mjx-container[display="true"], div.math, '
+      + 'pre, div.cell_output, div.output, table, img, '
+      + 'video, iframe');
+  for (const e of items) {
+    const r = e.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0) continue;  // folded away (a closed solution)
+    const spills = e.scrollWidth > e.clientWidth + 1 && !scrolls(e)
+        && getComputedStyle(e).overflowX !== 'hidden';
+    const sticksOut = r.right > edge && !held(e);
+    if ((spills && !held(e)) || sticksOut)
+      out.push(what(e) + ' is ' + Math.round(Math.max(e.scrollWidth, r.width)) + ' px wide, '
+               + 'its place ' + Math.round(Math.min(e.clientWidth, edge - r.left)) + ' px');
+  }
+  return out;
+})()"""
+
+WIDTHS = {"wide": (1280, 800, False), "narrow": (390, 844, True)}
+SHOTS = ROOT / "_build" / "screenshots"
+
+
+def overflowing(browser, page: Path, width, height, mobile, shot=None) -> list[str]:
+    """Open a page at a viewport size; return what is cut off (and save a screenshot of
+    the whole page to `shot`)."""
+    browser.call("Emulation.setDeviceMetricsOverride", session=True, width=width,
+                 height=height, deviceScaleFactor=1, mobile=mobile)
+    browser.open(page.resolve().as_uri())
+    found = browser.evaluate(_OVERFLOW)
+    if shot is not None:
+        size = browser.evaluate("[document.documentElement.scrollWidth, "
+                                "document.documentElement.scrollHeight]")
+        data = browser.call("Page.captureScreenshot", session=True, format="png",
+                            captureBeyondViewport=True,
+                            clip={"x": 0, "y": 0, "width": size[0],
+                                  "height": min(size[1], 30000), "scale": 1})["data"]
+        shot.parent.mkdir(parents=True, exist_ok=True)
+        shot.write_bytes(base64.b64decode(data))
+    browser.call("Emulation.clearDeviceMetricsOverride", session=True)
+    return found
+
+
 class _Ids(html.parser.HTMLParser):
     def __init__(self):
         super().__init__()
@@ -443,6 +502,33 @@ def test_every_page_works_in_the_browser(browser, kind):
     assert len(pages) >= 5, pages
     problems = {str(p.relative_to(build)): check_page(browser, p) for p in pages}
     problems = {page: found for page, found in problems.items() if found}
+    assert not problems, json.dumps(problems, indent=1, ensure_ascii=False)
+
+
+def test_the_overflow_check_catches_what_is_cut_off(browser, tmp_path):
+    wide = "<pre style='overflow: visible'>" + "x = 1 + " * 60 + "</pre>"
+    page = _page(tmp_path, "<main style='max-width: 600px'>" + wide + "</main>")
+    found = overflowing(browser, page, 1280, 800, False)
+    assert found and "pre" in found[0] and "px wide" in found[0], found
+    fine = "<pre style='overflow-x: auto'>" + "x = 1 + " * 60 + "</pre>"
+    page = _page(tmp_path, "<main style='max-width: 600px'>" + fine + "</main>", "fine.html")
+    assert overflowing(browser, page, 1280, 800, False) == []
+    wide_img = "<main style='max-width: 300px'><img src='dot.png' width='900'></main>"
+    assert overflowing(browser, _page(tmp_path, wide_img, "img.html"), 390, 844, True)
+
+
+@pytest.mark.parametrize("width", sorted(WIDTHS))
+@pytest.mark.parametrize("kind", ["book", "student"])
+def test_nothing_is_cut_off_and_every_page_has_a_screenshot(browser, kind, width):
+    build = _build_or_skip(kind)
+    problems = {}
+    for page in pages_of(build):
+        name = str(page.relative_to(build).with_suffix("")).replace("/", "_")
+        shot = SHOTS / kind / f"{name}-{width}.png"
+        found = overflowing(browser, page, *WIDTHS[width], shot=shot)
+        if found:
+            problems[str(page.relative_to(build))] = found[:5]
+        assert shot.stat().st_size > 1000, shot
     assert not problems, json.dumps(problems, indent=1, ensure_ascii=False)
 
 

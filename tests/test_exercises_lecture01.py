@@ -173,8 +173,6 @@ def test_formula_wrong_shape_is_named():
     assert not fb.passed and fb.diagnosis == "wrong shape" and "column of 2" in fb.message
 
 
-@pytest.mark.xfail(reason="the API reports a Formula answer of the wrong shape as 'incorrect', "
-                          "the brief asks for 'invalid'", strict=False)
 def test_formula_wrong_shape_is_invalid():
     fb = ex.payload_holding_torque.check(sp.Matrix([m * g * r, m_p * g * l]))
     assert fb.status == "invalid"

@@ -1111,9 +1111,10 @@ class FormulaKey:
             if _shape(ans) != () and shape != () and _shape(ans) == shape[::-1]:
                 return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
                              f"{_describe_shape(shape)} is expected: transpose it.",
-                             diagnosis="transposed shape")
+                             status="invalid", diagnosis="transposed shape")
             return _fail(f"{Cap} is {_describe_shape(_shape(ans))}, but "
-                         f"{_describe_shape(shape)} is expected.", diagnosis="wrong shape")
+                         f"{_describe_shape(shape)} is expected.", status="invalid",
+                         diagnosis="wrong shape")
         ans = _normalize(ans, by_name, funcs_by_name)
         numeric = self.numeric
         ans_symbols, ans_funcs = _unknowns(ans)

@@ -151,7 +151,7 @@ class _Exercise:
             return _fail(f"This exercise is set up wrongly ({exc}): it cannot judge any "
                          "answer. Please tell the instructor.", status="invalid",
                          diagnosis="misconfigured")
-        return _judge(key, answer)
+        return _judge(key, answer, self.hint_text)
 
     def hint(self) -> str:
         """A nudge towards the answer."""
@@ -162,12 +162,16 @@ class _Exercise:
         return self.solution_text
 
 
-def _judge(key, answer):
+def _judge(key, answer, hint=""):
     try:
-        return key.judge(answer)
+        feedback = key.judge(answer)
     except Exception as exc:  # a defect of ours must not look like the student's
         return _fail(f"The checker could not check this answer ({type(exc).__name__}); "
                      "please tell the instructor.", status="invalid")
+    if isinstance(key, ChoiceKey) and feedback.status == "incorrect" and hint:
+        # a count of wrong items alone does not say why: the rule does
+        feedback.message = f"{feedback.message} {hint}"
+    return feedback
 
 
 def _shape_of(value):
@@ -784,7 +788,7 @@ class _Fingerprinted:
         """Check an answer; never raises."""
         if _not_attempted(answer):
             return _fail(_NOT_ATTEMPTED, status="not attempted")
-        return _judge(self._key, answer)
+        return _judge(self._key, answer, self.hint_text)
 
     def hint(self) -> str:
         return self.hint_text or "No hint for this one: re-read the derivation above."
