@@ -9,6 +9,10 @@ BUILD   := _build/html
 STUDENT_SRC := _build/student-src
 STUDENT     := _build/student
 JB      := $(VENV)/bin/jupyter-book build
+# Without STUDENT_REPO the student edition gets no launch buttons and no repository link:
+# they would open the instructor's repository.
+NO_LAUNCH := -e '/binderhub_url:/d' -e '/colab_url:/d' \
+             -e 's/use_repository_button: true/use_repository_button: false/'
 JBFLAGS := -W -n --keep-going
 
 .PHONY: book book-student test test-browser lab notebooks setup clean
@@ -30,8 +34,11 @@ book-student: $(STAMP)
 	rm -rf $(STUDENT_SRC) $(STUDENT)
 	$(PY) -m robodyn.release . --out $(STUDENT_SRC) --quiet
 	sed -i -e 's/^title: "\(.*\)"/title: "\1 (student edition)"/' \
-	    $(if $(STUDENT_REPO),-e 's|^  url: .*|  url: $(STUDENT_REPO)|') \
+	    $(if $(STUDENT_REPO),-e 's|^  url: .*|  url: $(STUDENT_REPO)|',$(NO_LAUNCH)) \
 	    $(STUDENT_SRC)/_config.yml
+	$(if $(STUDENT_REPO),,@echo "No STUDENT_REPO given: the student edition is built without \
+	launch buttons (Binder, Colab) and repository link, which would open the instructor's \
+	repository. make book-student STUDENT_REPO=URL adds them, pointing at URL.")
 	$(JB) $(STUDENT_SRC) --path-output $(STUDENT) $(JBFLAGS)
 	@echo
 	@echo "The student edition is built: open $(CURDIR)/$(STUDENT)/_build/html/index.html"

@@ -532,6 +532,12 @@ def test_nothing_is_cut_off_and_every_page_has_a_screenshot(browser, kind, width
     assert not problems, json.dumps(problems, indent=1, ensure_ascii=False)
 
 
+def _student_has_launch_buttons():
+    """Whether the student edition was built with STUDENT_REPO (and so with buttons)."""
+    config = ROOT / "_build" / "student-src" / "_config.yml"
+    return config.exists() and "binderhub_url:" in config.read_text(encoding="utf-8")
+
+
 @pytest.mark.parametrize("kind", ["book", "student"])
 def test_lecture_pages_have_math_figures_and_exercises(browser, kind):
     build = _build_or_skip(kind)
@@ -548,6 +554,7 @@ def test_lecture_pages_have_math_figures_and_exercises(browser, kind):
             download: !!document.querySelector('a[href$=".ipynb"]'),
             binder: !!document.querySelector('a[href^="https://mybinder.org/"]'),
             colab: !!document.querySelector('a[href^="https://colab.research.google.com/"]'),
+            repository: !!document.querySelector('a[href^="https://github.com/robodyn-course/"]'),
             placeholders: (document.body.innerText.match(/NOT_ATTEMPTED/g) || []).length,
             widgetCells: [...document.querySelectorAll('div.cell')]
                 .filter(c => /widgets\\.explore/.test(c.querySelector('.cell_input')?.textContent))
@@ -556,7 +563,12 @@ def test_lecture_pages_have_math_figures_and_exercises(browser, kind):
         name = page.name
         assert found["mjx"] > 10 and found["images"] >= 1 and found["eqno"] >= 1, (name, found)
         assert found["exercises"] >= 2, (name, found)
-        assert found["download"] and found["binder"] and found["colab"], (name, found)
+        assert found["download"], (name, found)
+        if kind == "book" or _student_has_launch_buttons():
+            assert found["binder"] and found["colab"], (name, found)
+        else:  # built without STUDENT_REPO: no button may open the instructor's repository
+            assert not found["binder"] and not found["colab"], (name, found)
+            assert not found["repository"], (name, found)
         assert all(found["widgetCells"]), f"{name}: a widget cell without its static figure"
         if kind == "book":  # every solution folded behind "Show solution"
             assert found["toggles"] and set(found["toggles"]) == {"Show solution"}, found
