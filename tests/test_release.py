@@ -364,3 +364,19 @@ def test_every_lecture_follows_the_exercise_convention(monkeypatch):
         assert ext.fold_solutions(nb, f"lectures/{path.stem}") >= 1, path.name
         release_notebook(nb, name=path.name)  # every solution cell is releasable
     assert warnings == []
+
+
+def test_the_student_repository_may_go_into_the_build_folder_but_not_over_the_course(tmp_path):
+    course = tmp_path / "course"
+    for sub in ("lectures/exercises", "src/robodyn", "book"):
+        (course / sub).mkdir(parents=True)
+    nbformat.write(small_notebook(), course / "lectures" / "09_x.ipynb")
+    (course / "src" / "robodyn" / "__init__.py").write_text("")
+    (course / "book" / "intro.md").write_text("# Intro")
+    for name in ("pyproject.toml", "requirements.txt", "_config.yml", "_toc.yml"):
+        (course / name).write_text("title: x\n")
+    written = release(course, course / "_build" / "student-src")
+    assert course / "_build" / "student-src" / "lectures" / "09_x.ipynb" in written
+    for bad in (course, tmp_path, course / "lectures" / "s", course / "book" / "s"):
+        with pytest.raises(ReleaseError):
+            release(course, bad)

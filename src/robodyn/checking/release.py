@@ -279,7 +279,17 @@ def _release_project(project: Path, out: Path) -> list[Path]:
     if missing:
         raise ReleaseError(f"{project} is not a complete course folder: missing "
                            f"{', '.join(missing)}")
-    _guard(project, out)
+    # the student repository may sit inside the course's folder (the book build puts it in
+    # _build/), but never over it or inside what it copies
+    o, p = out.resolve(), project.resolve()
+    if o == p or o in p.parents:
+        _guard(project, out)
+    for inner in (lectures, package, project / "book"):
+        if o == inner.resolve() or inner.resolve() in o.parents:
+            raise ReleaseError(f"--out {out} lies inside {inner}, which the release copies: "
+                               "choose another folder")
+    if out.exists() and not out.is_dir():
+        raise ReleaseError(f"--out {out} is a file, not a folder")
     sources = sorted(lectures.glob("*.ipynb"))
     if not sources:
         raise ReleaseError(f"the folder {lectures} holds no notebooks (*.ipynb)")
