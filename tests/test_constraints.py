@@ -484,8 +484,7 @@ T_XYZ = M_ * (X.diff(t) ** 2 + Y.diff(t) ** 2 + Z.diff(t) ** 2) / 2
                                                 r"is not one of the coordinates"),
     ([X.diff(t, 2)], ValueError, r"^constraints\[0\] contains .*not accelerations"),
     ([X.diff(t) ** 2 - Y.diff(t)], ValueError, r"not linear in the velocities"),
-    ([X.diff(t) - 1], ValueError, r"has a term without velocities \(-1\)"),
-    ([X - t], ValueError, r"depends on time t explicitly"),
+    # X.diff(t) - 1 and X - t, once refused, are constraints that move (test_rheonomic.py)
     ([X, Y, Z], ValueError, r"^constraints has 3 entries but the system has 3 coordinates"),
     ([], ValueError, r"^constraints is an empty list"),
     ("x**2", TypeError, r"^constraints must be a list of expressions"),

@@ -6,8 +6,8 @@ import importlib
 import pytest
 
 MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
-           "actuators", "control",
-           "plotting", "animation", "widgets", "checking.exercise", "checking.compare",
+           "actuators", "control", "loads", "linearize",
+           "plotting", "diagrams", "animation", "widgets", "checking.exercise", "checking.compare",
            "checking.release"]
 
 

@@ -100,10 +100,16 @@ def test_non_finite_parameter_value(pend, value):
         sim(pend, params={**PEND, "l": value})
 
 
-@pytest.mark.parametrize("value", [-1.0, 0])
-def test_non_positive_value_for_a_positive_parameter(pend, value):
-    with pytest.raises(ValueError, match=r"^params\['l'\] must be positive"):
-        sim(pend, params={**PEND, "l": value})
+def test_negative_value_for_a_positive_parameter(pend):
+    with pytest.raises(ValueError, match=r"^params\['l'\] must not be negative, got -1.0"):
+        sim(pend, params={**PEND, "l": -1.0})
+
+
+def test_zero_length_pendulum_is_refused_for_its_singular_mass_matrix(pend):
+    # l = 0 passes the parameter check (zero is allowed where physics allows it) but
+    # leaves M = m l² = 0: simulate refuses it there, and says why
+    with pytest.raises(ValueError, match=r"^M\(q0\) of the pendulum is not positive definite"):
+        sim(pend, params={**PEND, "l": 0})
 
 
 def test_negative_damping():
@@ -328,11 +334,16 @@ def test_allowed_functions_of_time():
 
 @pytest.mark.parametrize("where", ["kinetic", "potential"])
 def test_explicit_time_in_the_energies(where):
-    # the numeric model used to fail with "NameError: name 'time' is not defined"
+    # once refused (the numeric model failed with "NameError: name 'time' is not defined"),
+    # now supported (tests/test_rheonomic.py): q̈ at a given time is that of the equation
+    # m (1 + sin t) ẍ + m cos t ẋ + k x = 0, or m ẍ + k (1 + sin t) x = 0
     T, V = (T_X * (1 + sp.sin(t)), V_X) if where == "kinetic" else (T_X, V_X * (1 + sp.sin(t)))
-    with pytest.raises(ValueError, match=rf"^{where} = .* depends on time t explicitly; "
-                                         r".*belongs in forces"):
-        rd.LagrangianSystem([x], T, V)
+    num = rd.LagrangianSystem([x], T, V).numeric({"m": 2.0, "k": 3.0})
+    time, q, v = 0.7, 0.4, -0.9
+    s = np.sin(time)
+    expected = -(2.0 * np.cos(time) * v + 3.0 * q) / (2.0 * (1 + s)) if where == "kinetic" \
+        else -3.0 * (1 + s) * q / 2.0
+    assert num.forward_dynamics([q], [v], t=time)[0] == pytest.approx(expected, rel=1e-12)
 
 
 def test_as_many_constraints_as_coordinates():

@@ -176,7 +176,7 @@ def test_single_state_code_equals_the_batch_code(system, extra):
     n = system.n
     q, qd, qdd = rng.uniform(-2, 2, (3, n))
     time = 0.7
-    state = {"M": [*q], "G": [*q], "C": [*q, *qd, time], "Q": [*q, *qd, time],
+    state = {"M": [*q, time], "G": [*q, time], "C": [*q, *qd, time], "Q": [*q, *qd, time],
              "h": [*q, *qd, time], "E": [*q, *qd, time], "tau": [*q, *qd, *qdd, time]}
     for name, args in state.items():
         values = num._eval(name, *(np.array([a]) for a in args))  # a batch of one

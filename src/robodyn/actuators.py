@@ -90,8 +90,8 @@ def with_rotor_inertia(system, gear_ratios, rotor_inertias):
     Returns a new LagrangianSystem: the kinetic energy gains ½ Σ J_m,i (N_i q̇_i)²,
     M(q) gains the constant diagonal diag(N_i² J_m,i); C(q, q̇) (built from
     derivatives of M, which a constant does not change), G(q), the generalized
-    forces and the parameters are those of `system`. Closed forms of M, C and G
-    that the system carries (planar_arm's) are kept.
+    forces, the constraints and the parameters are those of `system`. Closed forms
+    of M, C and G that the system carries (planar_arm's) are kept.
 
     Args:
         system: a LagrangianSystem, one motor per coordinate.
@@ -116,8 +116,11 @@ def with_rotor_inertia(system, gear_ratios, rotor_inertias):
     qd = system.velocities
     kinetic = system.kinetic + sum(e * v ** 2 for e, v in zip(extra, qd, strict=True)) / 2
     M = system.mass_matrix + sp.diag(*extra)
+    # the motors change the inertia only: a closed loop stays closed
+    constraints = None if system.constraints is None else list(system.constraints.expressions)
     return LagrangianSystem(system.coordinates, kinetic, system.potential,
-                            forces=list(system.forces), parameters=system.parameters,
+                            forces=list(system.forces), constraints=constraints,
+                            parameters=system.parameters,
                             name=f"{system.name} with geared motors", mass_matrix=M,
                             coriolis_matrix=system.coriolis_matrix,
                             gravity_vector=system.gravity_vector)
@@ -297,6 +300,9 @@ def sizing_report(system, motion, gear_ratios, motors, t=None, params=None):
     Returns:
         a SizingReport (``.summary()`` prints it; ``.passed`` per joint).
 
+    A constrained system (a closed linkage) is a ValueError: its joint torques
+    along a motion are not unique.
+
     Example:
         >>> import numpy as np, robodyn as rd
         >>> from robodyn.actuators import Motor, sizing_report
@@ -311,6 +317,11 @@ def sizing_report(system, motion, gear_ratios, motors, t=None, params=None):
         raise TypeError(f"system must be a LagrangianSystem (the arm without motors), "
                         f"got {type(system).__name__}")
     n = system.n
+    if system.constraints is not None:
+        raise ValueError(
+            f"sizing_report needs an unconstrained system, but {system.name} has constraints: "
+            "along a motion its joint torques are not unique (any constraint force Ψᵀλ can be "
+            "added), so the motor demands are not determined by the motion alone")
     if isinstance(motors, Motor):
         motors = [motors] * n
     if not isinstance(motors, (list, tuple)) or not all(isinstance(m, Motor) for m in motors):

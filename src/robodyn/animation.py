@@ -17,12 +17,13 @@ from __future__ import annotations
 
 import re
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
 
 from ._validate import check_real
-from .plotting import arm_points
+from .plotting import COURSE_DPI, arm_points
 
 __all__ = ["Animation", "animate_frames", "animate_trajectory"]
 
@@ -52,7 +53,9 @@ class Animation:
         course pages must work offline, so the icons are replaced by plain characters.
         """
         if self._html is None:
-            html = self.animation.to_jshtml(fps=self.fps, default_mode="loop")
+            # frames at the figure's own dpi (the course's 150), whatever savefig.dpi says
+            with matplotlib.rc_context({"savefig.dpi": "figure"}):
+                html = self.animation.to_jshtml(fps=self.fps, default_mode="loop")
             html = _OFFLINE_STYLESHEET.sub("", html)
             for icon, text in _ICONS.items():
                 html = html.replace(f'<i class="fa {icon}"></i>', text)
@@ -94,7 +97,8 @@ def animate_frames(t, points, *, fps=20, title=None, xlim=None, ylim=None, trace
     frame_times = np.arange(t[0], t[-1] + 1e-9, 1.0 / fps)
     index = np.clip(np.searchsorted(t, frame_times), 0, t.size - 1)
 
-    fig, ax = plt.subplots(figsize=(3.6, 3.6), dpi=72)
+    # 390 x 390 pixels a frame: sharp on a page, about 25 kB a frame
+    fig, ax = plt.subplots(figsize=(2.6, 2.6), dpi=COURSE_DPI)
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.08, top=0.92)  # fixed: no layout per frame
     span = np.abs(points).max() * 1.1 or 1.0
     ax.set_xlim(xlim or (-span, span))

@@ -1,4 +1,4 @@
-"""Constraints on the coordinates: holonomic η(q) = 0 and Pfaffian Ψ(q) q̇ = 0.
+"""Constraints on the coordinates: holonomic η(q, t) = 0 and Pfaffian Ψ(q, t) q̇ + ψ₀(q, t) = 0.
 
 A system described by more coordinates than it has degrees of freedom (a
 pendulum in x and y, a closed linkage described by all its joint angles) moves
@@ -8,15 +8,24 @@ unknown force per constraint, the multiplier λ_j:
     M(q) q̈ + C(q, q̇) q̇ + G(q) = τ + Q + Ψᵀ λ,
 
 where Ψ is the m × n constraint Jacobian: row j is ∂η_j/∂q for a holonomic
-constraint and the coefficient row a_j(q) for a Pfaffian one a_j(q) · q̇ = 0.
-Every admissible motion has Ψ q̇ = 0; differentiating once more gives
-Ψ q̈ + Ψ̇ q̇ = 0, and with q̈ from the equation above the multipliers follow in
-closed form,
+constraint and the coefficient row a_j(q, t) for a Pfaffian one a_j · q̇ + b_j = 0.
+Every admissible motion has Ψ q̇ + ψ₀ = 0, where ψ₀ is ∂η/∂t for a holonomic
+row and b_j for a Pfaffian one (zero when nothing moves with time: a
+scleronomic constraint); differentiating once more gives Ψ q̈ + γ = 0 with
+γ = Ψ̇ q̇ + ψ̇₀ (total time derivatives), and with q̈ from the equation above
+the multipliers follow in closed form,
 
-    λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G) + Ψ̇ q̇).
+    λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G) + γ).
 
-Ψᵀ λ is the generalized force the constraints exert. Its power is
-(Ψᵀ λ) · q̇ = λ · (Ψ q̇) = 0: ideal constraints do no work.
+(With energies that hold t, the terms of ``LagrangianSystem.rheonomic_terms``
+join C q̇ + G.) Ψᵀ λ is the generalized force the constraints exert. Its power
+is (Ψᵀ λ) · q̇ = λ · (Ψ q̇) = -λ · ψ₀: constraints that do not move do no work;
+a moving one (a rod pulled in, a shaken support) does, and that work is the
+change of the energy T + V.
+
+Where M alone is singular (a redundant coordinate that T does not see, a unit
+quaternion) but the saddle-point matrix [M Ψᵀ; Ψ 0] is regular, q̈ and λ solve
+that system instead.
 
 Example:
     >>> import robodyn as rd
@@ -36,7 +45,7 @@ from ._validate import check_expression
 # rather than imported, so that import robodyn does not load sympy.physics
 t = sp.Symbol("t")
 
-__all__ = ["ConstraintSet", "ConstraintWarning", "multipliers", "constraint_forces",
+__all__ = ["ConstraintSet", "ConstraintWarning", "multipliers", "constraint_forces", "partial_t",
            "constrained_equations"]
 
 
@@ -51,26 +60,55 @@ def _as_expression(value, label):
     return check_expression(value, label)
 
 
+def partial_t(expr, coordinates):
+    """∂expr/∂t with the coordinates q(t) and their rates q̇(t) held fixed (explicit time only).
+
+    sympy's ``diff(t)`` is the total derivative d/dt, which also differentiates
+    q(t); this one sees only the t written into the expression.
+
+    Example:
+        >>> import sympy as sp, robodyn as rd
+        >>> x = rd.dynamicsymbols('x')
+        >>> partial_t(x * sp.sin(rd.t) + x.diff(rd.t) ** 2, [x])
+        x(t)*cos(t)
+    """
+    expr = sp.sympify(expr)
+    if t not in expr.free_symbols:
+        return sp.S.Zero
+    rates = {q.diff(t): sp.Dummy() for q in coordinates}
+    values = {q: sp.Dummy() for q in coordinates}
+    frozen = expr.xreplace(rates).xreplace(values)
+    if t not in frozen.free_symbols:  # t only inside q(t): no explicit time
+        return sp.S.Zero
+    back = {v: k for k, v in values.items()} | {v: k for k, v in rates.items()}
+    return frozen.diff(t).xreplace(back)
+
+
 class ConstraintSet:
     """The constraints of a system, checked, with their Jacobian Ψ and the term Ψ̇ q̇.
 
     Made by ``LagrangianSystem(..., constraints=[...])``; each entry is either
 
-    * a holonomic constraint η(q) (an expression in the coordinates and
-      parameters, meaning η(q) = 0), or
-    * a Pfaffian velocity constraint a(q) · q̇ (linear and homogeneous in the
-      velocities, meaning a(q) · q̇ = 0), e.g. a knife edge that cannot slide
-      sideways, ``-sin(phi)*x.diff(t) + cos(phi)*y.diff(t)``.
+    * a holonomic constraint η(q, t) (an expression in the coordinates,
+      parameters and possibly time t, meaning η = 0), e.g. a rod whose length
+      changes, ``x**2 + y**2 - (l + a*sin(W*t))**2``, or
+    * a Pfaffian velocity constraint a(q, t) · q̇ + b(q, t) (linear in the
+      velocities, meaning a · q̇ + b = 0), e.g. a knife edge that cannot slide
+      sideways, ``-sin(phi)*x.diff(t) + cos(phi)*y.diff(t)``; b ≠ 0 is a
+      constraint that moves (a belt that carries the contact point along).
 
     An equation ``sp.Eq(a, b)`` is read as a - b. Constraints may not depend on
-    time explicitly, nor on accelerations.
+    accelerations.
 
     Attributes:
         expressions: the constraints as given (expressions that vanish).
         kinds: "holonomic" or "pfaffian", one per constraint.
-        jacobian: Ψ(q), shape (m, n).
-        rate_term: Ψ̇ q̇, shape (m, 1), the part of the acceleration constraint
-            Ψ q̈ + Ψ̇ q̇ = 0 that does not involve q̈.
+        jacobian: Ψ(q, t), shape (m, n).
+        offsets: ψ₀(q, t), shape (m, 1): ∂η/∂t for holonomic rows, b for
+            Pfaffian ones, so that every admissible motion has Ψ q̇ + ψ₀ = 0
+            (zero for constraints that do not move: scleronomic).
+        rate_term: γ = Ψ̇ q̇ + ψ̇₀, shape (m, 1), the part of the acceleration
+            constraint Ψ q̈ + γ = 0 that does not involve q̈.
         multiplier_symbols: the symbols λ_1 … λ_m.
 
     Example:
@@ -101,15 +139,17 @@ class ConstraintSet:
             raise ValueError(
                 f"constraints has {len(constraints)} entries but {name} has {n} coordinates: "
                 "with as many constraints as coordinates nothing is left to move")
-        self.expressions, self.kinds, rows = [], [], []
+        self.expressions, self.kinds, rows, offsets = [], [], [], []
         for i, c in enumerate(constraints):
             label = f"constraints[{i}]"
             expr = _as_expression(c, label)
-            kind, row = self._classify(expr, label)
+            kind, row, offset = self._classify(expr, label)
             self.expressions.append(expr)
             self.kinds.append(kind)
             rows.append(row)
+            offsets.append(offset)
         self.jacobian = sp.Matrix(rows)
+        self.offsets = sp.Matrix(offsets)
         self.multiplier_symbols = list(sp.symbols(f"lambda1:{self.m + 1}", real=True))
         self._rate = None
 
@@ -119,12 +159,18 @@ class ConstraintSet:
         return len(self.expressions)
 
     @property
+    def scleronomic(self):
+        """True if no constraint changes with time (no explicit t, every ψ₀ zero)."""
+        return all(o == 0 for o in self.offsets) and all(
+            partial_t(e, self.coordinates) == 0 for e in self.jacobian)
+
+    @property
     def holonomic(self):
         """The holonomic constraints η(q), in order (Pfaffian ones left out)."""
         return [e for e, k in zip(self.expressions, self.kinds, strict=True) if k == "holonomic"]
 
     def _classify(self, expr, label):
-        """'holonomic' or 'pfaffian', and the row of Ψ; a clear error for anything else."""
+        """'holonomic' or 'pfaffian', the row of Ψ and ψ₀; a clear error for anything else."""
         q, v = self.coordinates, self.velocities
         names = ", ".join(str(c.func) for c in q)
         others = {f for f in expr.atoms(AppliedUndef) if f not in q}
@@ -140,46 +186,41 @@ class ConstraintSet:
                 f"{label} contains {bad}: a constraint may involve the coordinates (holonomic, "
                 "η(q) = 0) or their first derivatives linearly (Pfaffian, Ψ(q) q̇ = 0), "
                 "not accelerations")
-        plain = expr.xreplace({d: sp.Dummy() for d in v}).xreplace(
-            {c: sp.Dummy() for c in q})
-        if t in plain.free_symbols:
-            raise ValueError(
-                f"{label} = {expr} depends on time t explicitly; only constraints that "
-                "do not change with time (scleronomic) are supported")
         if not any(expr.has(c) for c in q):
             raise ValueError(
                 f"{label} = {expr} does not involve the coordinates ({names}) of {self.name}: "
                 "a constraint must restrict how they can move (is a parameter equation "
                 "in the list by mistake?)")
-        if not derivatives:
-            return "holonomic", [expr.diff(c) for c in q]
+        if not derivatives:  # η(q, t): Ψ q̇ + ∂η/∂t = dη/dt = 0
+            return "holonomic", [expr.diff(c) for c in q], partial_t(expr, q)
         coeffs = [expr.diff(d) for d in v]
         if any(a.has(d) for a in coeffs for d in v):
             raise ValueError(
                 f"{label} = {expr} is not linear in the velocities: a velocity constraint "
-                "must have the Pfaffian form a(q) · q̇ = 0")
+                "must have the Pfaffian form a(q, t) · q̇ + b(q, t) = 0")
+        # b(q, t): the part without velocities (a constraint that moves), free of q̇
+        # because every coefficient is
         rest = sp.expand(expr - sum(a * d for a, d in zip(coeffs, v, strict=True)))
-        if rest != 0:
-            raise ValueError(
-                f"{label} = {expr} has a term without velocities ({rest}): a velocity "
-                "constraint must have the Pfaffian form a(q) · q̇ = 0, with every term "
-                "proportional to a velocity")
-        return "pfaffian", coeffs
+        return "pfaffian", coeffs, rest
 
     @property
     def rate_term(self):
-        """Ψ̇ q̇, shape (m, 1): the acceleration constraint is Ψ q̈ + Ψ̇ q̇ = 0."""
+        """γ = Ψ̇ q̇ + ψ̇₀, shape (m, 1): the acceleration constraint is Ψ q̈ + γ = 0.
+
+        The dots are total time derivatives (through q(t) and explicit t alike).
+        """
         if self._rate is None:
             qd = sp.Matrix(self.velocities)
             self._rate = sp.Matrix([sp.expand(sum(self.jacobian[j, k].diff(t) * qd[k]
-                                                  for k in range(len(qd))))
+                                                  for k in range(len(qd)))
+                                              + self.offsets[j].diff(t))
                                     for j in range(self.m)])
         return self._rate
 
     @property
     def velocity_constraint(self):
-        """Ψ q̇, shape (m, 1), which vanishes along every admissible motion."""
-        return self.jacobian * sp.Matrix(self.velocities)
+        """Ψ q̇ + ψ₀, shape (m, 1), which vanishes along every admissible motion."""
+        return self.jacobian * sp.Matrix(self.velocities) + self.offsets
 
     def check_independent(self, parameters, seed=0):
         """Raise a ValueError if the constraints are redundant or inconsistent.
@@ -192,7 +233,7 @@ class ConstraintSet:
         import numpy as np
 
         rng = np.random.default_rng(seed)
-        symbols = list(parameters.values())
+        symbols = [*parameters.values(), t]  # at a random time too, if Ψ moves with it
         f = sp.lambdify([*self.coordinates, *symbols], list(self.jacobian), modules="numpy")
         n = len(self.coordinates)
         for _ in range(5):
@@ -246,11 +287,15 @@ def _tau_vector(tau, n):
 
 
 def multipliers(system, tau=None, simplify=True):
-    """λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G) + Ψ̇ q̇), a Matrix of shape (m, 1).
+    """λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ (τ + Q - C q̇ - G - h_t) + γ), a Matrix of shape (m, 1).
 
-    `tau` is the actuator force, a list of n expressions (None: none). The size
-    of λ depends on how the constraints are scaled (2η instead of η halves λ);
-    the constraint force Ψᵀ λ does not.
+    `tau` is the actuator force, a list of n expressions (None: none); h_t is
+    ``system.rheonomic_terms`` (zero unless the energies hold t) and γ the
+    constraints' ``rate_term``. The size of λ depends on how the constraints
+    are scaled (2η instead of η halves λ); the constraint force Ψᵀ λ does not.
+    Where M is singular (a coordinate the kinetic energy does not see), λ and
+    q̈ solve [M -Ψᵀ; Ψ 0] [q̈; λ] = [f; -γ] instead; a ValueError if that
+    matrix is singular too.
 
     Example:
         >>> import robodyn as rd
@@ -262,13 +307,38 @@ def multipliers(system, tau=None, simplify=True):
     M, C, G, Q = system.mass_matrix, system.coriolis_matrix, system.gravity_vector, \
         system.forces
     qd = sp.Matrix(system.velocities)
-    f = _tau_vector(tau, system.n) + Q - C * qd - G
+    f = _tau_vector(tau, system.n) + Q - C * qd - G - system.rheonomic_terms
     Psi = cs.jacobian
-    # solves, not inverses: M⁻¹Ψᵀ and M⁻¹f by one LU factorization of M, then the m × m system
-    X = M.LUsolve(Psi.T.row_join(f))
-    A = Psi * X[:, :cs.m]
-    lam = -A.LUsolve(Psi * X[:, cs.m] + cs.rate_term)
+    try:
+        # solves, not inverses: M⁻¹Ψᵀ and M⁻¹f by one LU factorization of M, then m × m
+        X = M.LUsolve(Psi.T.row_join(f))
+    except ValueError:  # sympy's NonInvertibleMatrixError: M itself is singular
+        lam = _saddle_point_multipliers(system, M, Psi, f, cs)
+    else:
+        A = Psi * X[:, :cs.m]
+        try:
+            lam = -A.LUsolve(Psi * X[:, cs.m] + cs.rate_term)
+        except ValueError:
+            raise ValueError(
+                f"the constraints of {system.name} are dependent everywhere (Ψ M⁻¹ Ψᵀ is "
+                "singular): the multipliers are not determined; remove a redundant "
+                "constraint") from None
     return lam.applyfunc(_tidy) if simplify else lam
+
+
+def _saddle_point_multipliers(system, M, Psi, f, cs):
+    """λ from [M -Ψᵀ; Ψ 0] [q̈; λ] = [f; -γ], for a singular M."""
+    n, m = system.n, cs.m
+    K = M.row_join(-Psi.T).col_join(Psi.row_join(sp.zeros(m, m)))
+    try:
+        x = K.LUsolve(f.col_join(-cs.rate_term))
+    except ValueError:
+        raise ValueError(
+            f"the mass matrix of {system.name} is singular and stays singular with its "
+            "constraints ([M Ψᵀ; Ψ 0] is not invertible): some motion the constraints allow "
+            "has no kinetic energy, so q̈ and λ are not determined; check the kinetic "
+            "energy and the constraints") from None
+    return x[n:, :]
 
 
 def _tidy(expr):
@@ -297,7 +367,7 @@ def constraint_forces(system, tau=None):
 
 
 def constrained_equations(system):
-    """M q̈ + C q̇ + G - Q - Ψᵀ λ with λ as unknown symbols λ_j; row i equals τ_i.
+    """M q̈ + C q̇ + G + h_t - Q - Ψᵀ λ with λ as unknown symbols λ_j; row i equals τ_i.
 
     Together with the constraints these are the equations of motion of
     Lagrange's method with multipliers.
@@ -311,5 +381,5 @@ def constrained_equations(system):
     lam = sp.Matrix(cs.multiplier_symbols)
     qd, qdd = sp.Matrix(system.velocities), sp.Matrix(system.accelerations)
     lhs = system.mass_matrix * qdd + system.coriolis_matrix * qd + system.gravity_vector \
-        - system.forces - cs.jacobian.T * lam
+        + system.rheonomic_terms - system.forces - cs.jacobian.T * lam
     return lhs.applyfunc(sp.expand)

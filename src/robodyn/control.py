@@ -145,7 +145,8 @@ class _PDGravity(_Controller):
 
     def __call__(self, time, q, qd):
         e, ed, _ = self._errors(time, q, qd)
-        return self.kp @ e + self.kd @ ed + np.array(self._eval("G", *_floats(q)), dtype=float)
+        return self.kp @ e + self.kd @ ed + np.array(self._eval("G", *_floats(q), time),
+                                                     dtype=float)
 
 
 def computed_torque(model, reference, kp, kd, params=None):

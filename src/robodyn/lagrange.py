@@ -138,16 +138,20 @@ class LagrangianSystem:
         coordinates: the generalized coordinates, sympy functions of time
             (``dynamicsymbols``), one per degree of freedom.
         kinetic: the kinetic energy T, an expression in q, q̇ and parameters,
-            quadratic in q̇.
-        potential: the potential energy V, an expression in q and parameters.
+            quadratic in q̇; it may hold time t (coordinates measured from a
+            support that moves), and then have terms of order 0 and 1 in q̇
+            (``rheonomic_terms`` carries what they add to the equations).
+        potential: the potential energy V, an expression in q, parameters and
+            possibly t.
         forces: the generalized non-conservative forces Q, one per coordinate
             (e.g. ``[-c*x.diff()]`` for viscous damping, or an applied force
             ``F0*cos(w*t)``); ``None`` means none. The actuator torque τ is not
             part of Q: it is the input of simulation and the output of inverse
             dynamics.
         constraints: ``None``, or a list of constraints, each an expression that
-            vanishes: holonomic η(q) (e.g. ``x**2 + y**2 - l**2``) or Pfaffian
-            a(q)·q̇, linear in the velocities (see ``constraints.ConstraintSet``).
+            vanishes: holonomic η(q, t) (e.g. ``x**2 + y**2 - l**2``) or Pfaffian
+            a(q, t)·q̇ + b(q, t), linear in the velocities (see
+            ``constraints.ConstraintSet``); t makes a constraint that moves.
             The equations of motion then gain the constraint forces Ψᵀλ:
             M q̈ + C q̇ + G = τ + Q + Ψᵀλ (``constraint_jacobian``,
             ``multipliers``, ``constraint_forces``, ``constrained_equations``).
@@ -253,13 +257,14 @@ class LagrangianSystem:
         return list(coordinates)
 
     def _check_functions_of_time(self):
-        """Refuse functions of t other than the coordinates, and t itself in T or V.
+        """Refuse functions of t other than the coordinates; note where t itself appears.
 
         An undefined u(t) would otherwise pass as a given function: the derivation
         then misleads and the numeric layer fails deep inside (it cannot print u).
-        Time in the energies is refused as it is for constraints (not supported by
-        the numeric model); a time-varying force such as F0 cos(w t) belongs in forces.
+        Explicit time in T or V (a support that moves, a rod whose length changes)
+        is allowed: ``rheonomic_terms`` carries what it adds to M q̈ + C q̇ + G.
         """
+        self._timed = set()  # the labels of T, V and Q that hold t explicitly
         coords = ", ".join(map(str, self.coordinates))
         named = [("kinetic", self.kinetic), ("potential", self.potential),
                  *((f"forces[{i}]", f) for i, f in enumerate(self.forces))]
@@ -272,11 +277,8 @@ class LagrangianSystem:
                 raise ValueError(
                     f"{label} uses {bad}, which is not among the coordinates [{coords}] of "
                     f"{self.name}: add it to the coordinates, or replace it by {instead}")
-            if timed and label in ("kinetic", "potential"):
-                raise ValueError(
-                    f"{label} = {expr} depends on time t explicitly; energies that change "
-                    "with time are not supported: a time-varying applied force belongs in "
-                    "forces, e.g. forces=[F0*cos(w*t)]")
+            if timed:
+                self._timed.add(label)
 
     def _check_potential_is_positional(self):
         rates = [d for d in self.potential.atoms(sp.Derivative)]
@@ -475,7 +477,7 @@ class LagrangianSystem:
             if self._structured:  # M q̈ + C q̇ + G - Q, from the closed forms
                 M, C, G = self.mass_matrix, self.coriolis_matrix, self.gravity_vector
                 qdd, qd = sp.Matrix(self.accelerations), sp.Matrix(self.velocities)
-                return M * qdd + C * qd + G - self.forces
+                return M * qdd + C * qd + G + self.rheonomic_terms - self.forces
             rows = [_tidy(a - b - f, self.n) for a, b, f in zip(self.ddt_dL_dqdot, self.dL_dq,
                                                           self.forces, strict=True)]
             # group by accelerations: (I + m r²) θ̈ reads better than I θ̈ + m r² θ̈
@@ -501,13 +503,19 @@ class LagrangianSystem:
                     f"depends on them: {entry}")
         # With a constant Hessian in q̇, T is quadratic iff its constant and linear parts
         # in q̇ vanish; both are exact, cheap substitutions (no simplification needed).
+        # Coordinates that move with time (a shaken support: T holds t) make such parts
+        # (rheonomic_terms carries them); without t they are a mistake.
+        if "kinetic" in self._timed:
+            return M
         at_rest = {d: 0 for d in v}
         extra = [sp.expand(self.kinetic.xreplace(at_rest))] + \
             [sp.expand(self.kinetic.diff(d).xreplace(at_rest)) for d in v]
         if any(e != 0 for e in extra):
             raise ValueError(
                 "kinetic must be a quadratic form ½ q̇ᵀ M q̇ in the velocities (a natural "
-                "system); it has terms of order 0 or 1 in the velocities")
+                "system); it has terms of order 0 or 1 in the velocities (such terms come "
+                "from coordinates measured from something that moves with time, and are "
+                "accepted when kinetic holds that motion as an expression in t)")
         return M
 
     @property
@@ -537,6 +545,40 @@ class LagrangianSystem:
             return sp.Matrix(n, n, lambda k, j: tidy(sum(gam[k][i][j] * v[i]
                                                          for i in range(n))))
         return self._cached("C", build)
+
+    @property
+    def rheonomic_terms(self):
+        """h_t(q, q̇, t), one row per coordinate: what explicit time in T adds to the
+        equations, M q̈ + C q̇ + G + h_t = τ + Q (zero for energies without t).
+
+        With T = ½ q̇ᵀ M(q, t) q̇ + b(q, t)ᵀ q̇ + T₀(q, t) (b, T₀ from a moving
+        support or frame), h_t = ∂M/∂t q̇ + (∂b/∂q - ∂b/∂qᵀ) q̇ + ∂b/∂t - ∂T₀/∂q;
+        C comes from M's derivatives in q alone and G = ∂V/∂q(q, t).
+
+        Example:
+            >>> import sympy as sp, robodyn as rd
+            >>> th = rd.dynamicsymbols('theta'); m, l, a, W = sp.symbols('m l a W')
+            >>> r = l + a * sp.sin(W * rd.t)          # a rod whose length changes
+            >>> T = m * (r.diff(rd.t) ** 2 + r ** 2 * th.diff() ** 2) / 2
+            >>> rd.LagrangianSystem([th], T, 0).rheonomic_terms   # 2 m r ṙ θ̇
+            Matrix([[2*W*a*m*(a*sin(W*t) + l)*cos(W*t)*Derivative(theta(t), t)]])
+        """
+        return self._cached("rheonomic", self._build_rheonomic_terms)
+
+    def _build_rheonomic_terms(self):
+        n, q, v = self.n, self.coordinates, self.velocities
+        if "kinetic" not in self._timed:  # then T is a quadratic form in q̇ with M(q)
+            return sp.zeros(n, 1)
+        partial_t = _constraints.partial_t
+        qd = sp.Matrix(v)
+        at_rest = {d: 0 for d in v}
+        b = sp.Matrix([self.kinetic.diff(d).xreplace(at_rest) for d in v])
+        T0 = self.kinetic.xreplace(at_rest)
+        db = sp.Matrix(n, n, lambda i, j: b[i].diff(q[j]))  # ∂b_i/∂q_j
+        dM = self.mass_matrix.applyfunc(lambda e: partial_t(e, q))
+        h = dM * qd + (db - db.T) * qd + b.applyfunc(lambda e: partial_t(e, q)) \
+            - sp.Matrix([T0.diff(c) for c in q])
+        return h.applyfunc(lambda e: _tidy(e, n))
 
     @property
     def energy(self):
@@ -587,6 +629,20 @@ class LagrangianSystem:
         """
         from .numeric import NumericModel
         return NumericModel(self, params)
+
+    def linearize(self, q_eq, params=None, tau=None):
+        """(A, B) of δẋ = A δx + B δτ, x = (q, q̇), about the equilibrium (q_eq, q̇ = 0)
+        held by the constant input `tau` (None: zero); see ``robodyn.linearize.linearize``.
+        A q_eq that is not an equilibrium is a ValueError giving the residual force.
+
+        Example:
+            >>> import robodyn as rd
+            >>> A, B = rd.models.spring_mass().linearize([0.0], {'m': 2.0, 'k': 8.0})
+            >>> A.tolist(), B.tolist()
+            ([[0.0, 1.0], [-4.0, 0.0]], [[0.0], [0.5]])
+        """
+        from .linearize import linearize
+        return linearize(self, q_eq, params, tau)
 
     def __repr__(self):
         names = ", ".join(str(q.func) for q in self.coordinates)

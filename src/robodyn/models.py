@@ -14,18 +14,29 @@ from __future__ import annotations
 import numbers
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from . import newton_euler
+from ._validate import check_expression
 from .lagrange import LagrangianSystem, dynamicsymbols, t
 
 __all__ = ["spring_mass", "pendulum", "planar_arm", "arm_tip", "arm_jacobian", "tip_payload",
-           "cartesian_pendulum", "four_bar_linkage", "knife_edge"]
+           "cartesian_pendulum", "four_bar_linkage", "knife_edge", "rolling_disk"]
 
 
 def _flag(value, name):
     if not isinstance(value, bool):
         raise TypeError(f"{name} must be True or False, got {value!r}")
     return value
+
+
+def _tagged(system, kind, **options):
+    """Mark `system` as made by models.<kind> with these options (rd.plotting.diagram reads it).
+
+    The tag is two plain attributes: ``model_kind`` (the function's name) and
+    ``model_options`` (the options that change which symbols the system has)."""
+    system.model_kind, system.model_options = kind, options
+    return system
 
 
 def _link_count(n):
@@ -65,11 +76,12 @@ def spring_mass(damping=False, forcing=False):
         params += [F0, w]
         force += F0 * sp.cos(w * t)
     name = "the damped spring-mass system" if damping else "the spring-mass system"
-    return LagrangianSystem([x], m * x.diff(t) ** 2 / 2, k * x ** 2 / 2,
-                            forces=[force], parameters=params, name=name)
+    return _tagged(LagrangianSystem([x], m * x.diff(t) ** 2 / 2, k * x ** 2 / 2,
+                                    forces=[force], parameters=params, name=name),
+                   "spring_mass", damping=damping, forcing=forcing)
 
 
-def pendulum(rigid_body=False, damping=False):
+def pendulum(rigid_body=False, damping=False, support=None):
     """A pendulum swinging in a vertical plane; theta from the downward vertical.
 
     The potential energy is zero at the bottom, V = m g r (1 - cos θ).
@@ -80,14 +92,27 @@ def pendulum(rigid_body=False, damping=False):
             distance r from the pivot and inertia I about its centre of mass
             (the pivot then sees I + m r², the parallel-axis theorem).
         damping: add viscous friction at the pivot, generalized force -c θ̇.
+        support: None (a fixed pivot), or a pair (x_s, y_s) of expressions in
+            time t (rd.t) and parameters: the pivot then moves along
+            (x_s(t), y_s(t)), horizontal and vertical (y up). T and V hold t: T is
+            the bob's kinetic energy in the fixed frame, V = m g (y_s + r (1 - cos θ)),
+            and the equation of motion gains the pivot's acceleration,
+            J θ̈ + m r (ẍ_s cos θ + ÿ_s sin θ) + m g r sin θ = τ (J = I + m r²).
+            The symbols of x_s, y_s become parameters, after the others.
 
     Example:
-        >>> import robodyn as rd
+        >>> import sympy as sp, robodyn as rd
         >>> rd.models.pendulum(rigid_body=True).mass_matrix
         Matrix([[I + m*r**2]])
+        >>> a, W = sp.symbols('a Omega', positive=True)   # Kapitza's pendulum
+        >>> kap = rd.models.pendulum(support=(0, a * sp.cos(W * rd.t)))
+        >>> kap.equations_of_motion[0]   # gravity g becomes g + ÿ_s
+        l*m*(-Omega**2*a*sin(theta(t))*cos(Omega*t) + g*sin(theta(t))
+             + l*Derivative(theta(t), (t, 2)))
     """
     _flag(rigid_body, "rigid_body")
     _flag(damping, "damping")
+    moving = _support(support)
     th = dynamicsymbols("theta")
     m, g = sp.symbols("m g", positive=True)
     if rigid_body:
@@ -108,8 +133,40 @@ def pendulum(rigid_body=False, damping=False):
         params.append(c)
         force = -c * th.diff(t)
         name = "the damped " + name.removeprefix("the ")
-    return LagrangianSystem([th], J * th.diff(t) ** 2 / 2, m * g * arm * (1 - sp.cos(th)),
-                            forces=[force], parameters=params, name=name)
+    T, V = J * th.diff(t) ** 2 / 2, m * g * arm * (1 - sp.cos(th))
+    if moving is not None:
+        # the centre of mass at (x_s + r sin θ, y_s - r cos θ): T = ½ m v² + ½ I θ̇²
+        xs, ys = moving
+        vx, vy = xs.diff(t), ys.diff(t)
+        T += m * arm * th.diff(t) * (vx * sp.cos(th) + vy * sp.sin(th)) \
+            + m * (vx ** 2 + vy ** 2) / 2
+        V += m * g * ys
+        taken = {p.name for p in params}
+        params += sorted((s for s in xs.free_symbols | ys.free_symbols
+                          if s != t and s.name not in taken), key=lambda s: s.name)
+        name += " on a moving support"
+    # (the tag leaves the support out: the diagram draws the pendulum, its pivot fixed)
+    return _tagged(LagrangianSystem([th], T, V, forces=[force], parameters=params, name=name),
+                   "pendulum", rigid_body=rigid_body, damping=damping)
+
+
+def _support(support):
+    """pendulum's `support`: None, or a pair of expressions in t and parameters."""
+    if support is None:
+        return None
+    if not isinstance(support, (tuple, list)) or len(support) != 2:
+        raise TypeError("support must be None or a pair (x_s, y_s) of expressions in t, the "
+                        f"pivot's horizontal and vertical position, got {support!r}")
+    pair = []
+    for i, expr in enumerate(support):
+        expr = check_expression(expr, f"support[{i}]")
+        bad = sorted(map(str, expr.atoms(AppliedUndef, sp.Derivative)))
+        if bad:
+            raise ValueError(f"support[{i}] = {expr} uses {bad[0]}: the support's motion must "
+                             "be given, an expression in time t (rd.t) and parameters, such as "
+                             "a*cos(W*t)")
+        pair.append(expr)
+    return pair
 
 
 FRICTION_KINDS = (None, "viscous", "coulomb", "both")
@@ -204,7 +261,8 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     closed = dict(mass_matrix=M, coriolis_matrix=C, gravity_vector=G,
                   rigid_body_torques=recursive)
     if friction is None and not tip_force:
-        return LagrangianSystem(th, T, V, parameters=params, name=name, **closed)
+        return _tagged(LagrangianSystem(th, T, V, parameters=params, name=name, **closed),
+                       "planar_arm", n=n, friction=None, tip_force=False)
     Q = sp.zeros(n, 1)
     if friction in ("viscous", "both"):
         d = sp.symbols(f"d1:{n + 1}", nonnegative=True)
@@ -223,7 +281,9 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
     extras = {None: [], "viscous": ["viscous friction"], "coulomb": ["Coulomb friction"],
               "both": ["viscous and Coulomb friction"]}[friction]
     name += " with " + " and ".join(extras + ["a tip force"] * tip_force)
-    return LagrangianSystem(th, T, V, forces=list(Q), parameters=params, name=name, **closed)
+    return _tagged(LagrangianSystem(th, T, V, forces=list(Q), parameters=params, name=name,
+                                    **closed),
+                   "planar_arm", n=n, friction=friction, tip_force=tip_force)
 
 
 def _arm_symbols(n):
@@ -417,8 +477,9 @@ def cartesian_pendulum():
     m, l, g = sp.symbols("m l g", positive=True)
     T = m * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2
     V = m * g * (y + l)
-    return LagrangianSystem([x, y], T, V, constraints=[x ** 2 + y ** 2 - l ** 2],
-                            parameters=[m, l, g], name="the Cartesian pendulum")
+    return _tagged(LagrangianSystem([x, y], T, V, constraints=[x ** 2 + y ** 2 - l ** 2],
+                                    parameters=[m, l, g], name="the Cartesian pendulum"),
+                   "cartesian_pendulum")
 
 
 def four_bar_linkage():
@@ -458,9 +519,10 @@ def four_bar_linkage():
     T = (qd.T * M * qd)[0] / 2
     loop = [l1 * c[0] + l2 * c[1] - l0 - l3 * c[2],
             l1 * s[0] + l2 * s[1] - l3 * s[2]]
-    return LagrangianSystem(list(th), T, V, constraints=loop,
-                            parameters=[l0, l1, l2, l3, *m, g], name="the four-bar linkage",
-                            mass_matrix=M, gravity_vector=G)
+    return _tagged(LagrangianSystem(list(th), T, V, constraints=loop,
+                                    parameters=[l0, l1, l2, l3, *m, g],
+                                    name="the four-bar linkage", mass_matrix=M, gravity_vector=G),
+                   "four_bar_linkage")
 
 
 def knife_edge():
@@ -481,5 +543,48 @@ def knife_edge():
     m, inertia = sp.symbols("m I", positive=True)
     T = m * (x.diff(t) ** 2 + y.diff(t) ** 2) / 2 + inertia * phi.diff(t) ** 2 / 2
     sideways = -sp.sin(phi) * x.diff(t) + sp.cos(phi) * y.diff(t)
-    return LagrangianSystem([x, y, phi], T, sp.S.Zero, constraints=[sideways],
-                            parameters=[m, inertia], name="the knife edge")
+    return _tagged(LagrangianSystem([x, y, phi], T, sp.S.Zero, constraints=[sideways],
+                                    parameters=[m, inertia], name="the knife edge"),
+                   "knife_edge")
+
+
+def rolling_disk():
+    """A thin disk rolling without slipping on a horizontal plane: two Pfaffian constraints.
+
+    Coordinates: x, y, the contact point on the plane; φ, the heading (the
+    direction the disk rolls in, (cos φ, sin φ), from the +x axis); θ, the lean
+    from the vertical (θ > 0 tips the disk to the right of its heading); ψ, the
+    spin about the disk's axis. The orientation is the rotation φ about the
+    vertical, then θ about the heading, then ψ about the axis; the centre is at
+    (x + R sin θ sin φ, y - R sin θ cos φ, R cos θ). Parameters: mass m, radius
+    R, gravity g (along -z); a uniform thin disk, inertia ½ m R² about its
+    axis and ¼ m R² about a diameter.
+
+    Rolling means the disk's material point at the contact has no velocity; its
+    vertical part holds by construction (the centre's height is R cos θ), the
+    horizontal parts are the Pfaffian constraints ẋ - R ψ̇ cos φ = 0 and
+    ẏ - R ψ̇ sin φ = 0, which no function of the coordinates integrates: 5
+    coordinates, 3 degrees of freedom. V = m g R cos θ.
+
+    Example:
+        >>> import robodyn as rd
+        >>> disk = rd.models.rolling_disk()
+        >>> disk.constraints.kinds, disk.constraint_jacobian.shape
+        (['pfaffian', 'pfaffian'], (2, 5))
+    """
+    x, y, phi, th, psi = q = dynamicsymbols("x y phi theta psi")
+    m, R, g = sp.symbols("m R g", positive=True)
+    xd, yd, phid, thd, psid = (c.diff(t) for c in q)
+    s, c = sp.sin(th), sp.cos(th)
+    # the centre's velocity: (ẋ, ẏ, 0) + d/dt (R sin θ sin φ, -R sin θ cos φ, R cos θ)
+    v = [xd + R * (c * sp.sin(phi) * thd + s * sp.cos(phi) * phid),
+         yd + R * (s * sp.sin(phi) * phid - c * sp.cos(phi) * thd),
+         -R * s * thd]
+    # the angular velocity in the lean frame (heading, axis, their normal)
+    w = [thd, phid * s + psid, phid * c]
+    T = m * sum(vi ** 2 for vi in v) / 2 \
+        + m * R ** 2 * (w[0] ** 2 + w[2] ** 2) / 8 + m * R ** 2 * w[1] ** 2 / 4
+    rolling = [xd - R * psid * sp.cos(phi), yd - R * psid * sp.sin(phi)]
+    return _tagged(LagrangianSystem(q, T, m * g * R * c, constraints=rolling,
+                                    parameters=[m, R, g], name="the rolling disk"),
+                   "rolling_disk")

@@ -39,7 +39,11 @@ def bind_parameters(system, params):
     """Check `params` against the system's parameters; return {name: float} in its order.
 
     A missing or unknown name, a value that is not a finite real number, or a
-    non-positive value for a symbol declared positive is a ValueError naming it.
+    negative value for a symbol declared positive or non-negative is a ValueError
+    naming it. Zero is accepted where the physics allows it (g = 0, a point mass's
+    inertia, a massless link): a symbol declared positive may be 0 unless the
+    system divides by it; a singular M that results is refused where it is used
+    (simulate checks that M(q0) is positive definite).
 
     Example:
         >>> import robodyn as rd
@@ -71,12 +75,40 @@ def bind_parameters(system, params):
     bound = {}
     for name, symbol in wanted.items():
         value = check_real(given[name], f"params[{name!r}]")
-        if symbol.is_positive and value <= 0:
-            raise ValueError(f"params[{name!r}] must be positive, got {value}")
-        if symbol.is_nonnegative and value < 0:
+        if (symbol.is_positive or symbol.is_nonnegative) and value < 0:
             raise ValueError(f"params[{name!r}] must not be negative, got {value}")
+        if symbol.is_positive and value == 0:
+            where = system._cached("divisors", lambda: _divisors(system)).get(symbol)
+            if where:
+                raise ValueError(f"params[{name!r}] must be positive: {system.name} divides "
+                                 f"by it (in {where}), got {value}")
         bound[name] = value
     return bound
+
+
+def _divisors(system):
+    """{symbol: where} for the symbols the system's expressions divide by or take the
+    logarithm of ('the potential', say): those may not be 0. One walk over every
+    distinct subexpression, made once per system."""
+    named = [("the kinetic energy", system.kinetic), ("the potential", system.potential),
+             *((f"forces[{i}]", f) for i, f in enumerate(system.forces))]
+    if system.constraints is not None:
+        named += [(f"constraints[{i}]", c) for i, c in enumerate(system.constraints.expressions)]
+    named += [("M, C or G", entry) for key in ("M", "C", "G") if key in system._cache
+              for entry in system._cache[key]]
+    found, seen = {}, set()
+    for label, expr in named:
+        stack = [sp.sympify(expr)]
+        while stack:
+            node = stack.pop()
+            if node in seen or not isinstance(node, sp.Basic):
+                continue
+            seen.add(node)
+            if (isinstance(node, sp.Pow) and node.exp.is_negative) or isinstance(node, sp.log):
+                for symbol in node.args[0].free_symbols:
+                    found.setdefault(symbol, label)
+            stack.extend(node.args)
+    return found
 
 
 class _Compiled:
@@ -106,7 +138,9 @@ class _Compiled:
         C = [plain(e) for e in system.coriolis_matrix]
         G = [plain(e) for e in system.gravity_vector]
         Q = [plain(e) for e in system.forces]
-        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
+        # what explicit time in T adds (a moving support): zero for the energies without t
+        H = [plain(e) for e in system.rheonomic_terms]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) + sp.Matrix(H) - sp.Matrix(Q))
         tau = list(sp.Matrix(n, n, M) * sp.Matrix(a) + sp.Matrix(h))
         E = [plain(system.energy)]
         allowed = set(q) | set(v) | set(a) | {time} | set(p)
@@ -125,10 +159,12 @@ class _Compiled:
                 raise ValueError(f"{system.name}: rigid_body_torques contains "
                                  f"{sorted(map(str, bad))}, which are neither coordinates, "
                                  "their rates nor parameters")
-            taus.append([r - f for r, f in zip(R, Q, strict=True)])
+            taus.append([r + e - f for r, e, f in zip(R, H, Q, strict=True)])
             _check_same_torques(system.name, taus[1], tau, [*q, *v, *a, *p, time])
-            hs.append([r.xreplace(dict.fromkeys(a, 0)) - f for r, f in zip(R, Q, strict=True)])
-        qv, qvt = list(q), [*q, *v, time]
+            hs.append([r.xreplace(dict.fromkeys(a, 0)) + e - f
+                       for r, e, f in zip(R, H, Q, strict=True)])
+        # M and G take the time too: with energies that hold t they change with it
+        qv, qvt = [*q, time], [*q, *v, time]
         self.batch = {"M": _Batch(qv, M, p), "C": _Batch(qvt, C, p), "G": _Batch(qv, G, p),
                       "Q": _Batch(qvt, Q, p), "h": _cheapest(qvt, hs, p),
                       "E": _Batch(qvt, E, p),
@@ -351,7 +387,9 @@ class NumericModel:
     """Numeric M, C, G, inverse and forward dynamics and energy of a LagrangianSystem.
 
     Made by ``system.numeric(params)``. Methods accept a single state or a batch
-    (leading sample axis) and return arrays of matching shape.
+    (leading sample axis) and return arrays of matching shape. Where the
+    energies, forces or constraints hold time t, the keyword ``t`` (a number, or
+    one time per sample) says when; it defaults to 0.
 
     Example:
         >>> import robodyn as rd, numpy as np
@@ -423,8 +461,8 @@ class NumericModel:
         return out.reshape((N, *shape))
 
     # -- the public methods ------------------------------------------------------
-    def mass_matrix(self, q):
-        """M(q): (n, n), or (samples, n, n) for a batch.
+    def mass_matrix(self, q, t=0.0):
+        """M(q): (n, n), or (samples, n, n) for a batch (at time t, if T holds t).
 
         Example:
             >>> import robodyn as rd
@@ -432,19 +470,19 @@ class NumericModel:
             array([[2.]])
         """
         (q,), batch, N = self._states(q=q)
-        M = self._fill(self._eval("M", *q.T), N, (self.n, self.n))
+        M = self._fill(self._eval("M", *q.T, self._time(t, N)), N, (self.n, self.n))
         return M if batch else M[0]
 
-    def coriolis_matrix(self, q, qd):
-        """C(q, q̇): (n, n), or (samples, n, n)."""
+    def coriolis_matrix(self, q, qd, t=0.0):
+        """C(q, q̇): (n, n), or (samples, n, n) (at time t, if T holds t)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        C = self._fill(self._eval("C", *q.T, *qd.T, 0.0), N, (self.n, self.n))
+        C = self._fill(self._eval("C", *q.T, *qd.T, self._time(t, N)), N, (self.n, self.n))
         return C if batch else C[0]
 
-    def gravity_vector(self, q):
-        """G(q) = ∂V/∂q: (n,), or (samples, n)."""
+    def gravity_vector(self, q, t=0.0):
+        """G(q) = ∂V/∂q: (n,), or (samples, n) (at time t, if V holds t)."""
         (q,), batch, N = self._states(q=q)
-        G = self._fill(self._eval("G", *q.T), N, (self.n,))
+        G = self._fill(self._eval("G", *q.T, self._time(t, N)), N, (self.n,))
         return G if batch else G[0]
 
     def generalized_forces(self, q, qd, t=0.0):
@@ -454,7 +492,8 @@ class NumericModel:
         return Q if batch else Q[0]
 
     def bias(self, q, qd, t=0.0):
-        """h = C(q, q̇) q̇ + G(q) - Q(q, q̇, t), the torque needed at zero acceleration."""
+        """h = C(q, q̇) q̇ + G(q) + h_t - Q(q, q̇, t), the torque needed at zero acceleration
+        (h_t: the system's rheonomic_terms, zero unless T holds t)."""
         (q, qd), batch, N = self._states(q=q, qd=qd)
         h = self._fill(self._eval("h", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
         return h if batch else h[0]
@@ -506,8 +545,9 @@ class NumericModel:
         if tau is None:
             tau = np.zeros(self.n)
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
-        M = self._fill(self._eval("M", *q.T), N, (self.n, self.n))
-        h = self._fill(self._eval("h", *q.T, *qd.T, self._time(t, N)), N, (self.n,))
+        time = self._time(t, N)
+        M = self._fill(self._eval("M", *q.T, time), N, (self.n, self.n))
+        h = self._fill(self._eval("h", *q.T, *qd.T, time), N, (self.n,))
         try:
             qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
         except np.linalg.LinAlgError:  # numpy does not say where
@@ -519,8 +559,8 @@ class NumericModel:
                              "parameters)") from None
         return qdd if batch else qdd[0]
 
-    def energy(self, q, qd):
-        """T + V: a float, or (samples,) for a batch.
+    def energy(self, q, qd, t=0.0):
+        """T + V: a float, or (samples,) for a batch (at time t, if T or V holds t).
 
         Example:
             >>> import robodyn as rd
@@ -528,7 +568,7 @@ class NumericModel:
             1.0
         """
         (q, qd), batch, N = self._states(q=q, qd=qd)
-        E = self._fill(self._eval("E", *q.T, *qd.T, 0.0), N, (1,))[:, 0]
+        E = self._fill(self._eval("E", *q.T, *qd.T, self._time(t, N)), N, (1,))[:, 0]
         return E if batch else float(E[0])
 
     @property
@@ -574,23 +614,29 @@ class NumericModel:
 
 
 class NumericConstraints:
-    """Numeric Ψ(q), Ψ̇ q̇, η(q), the multipliers and the constrained accelerations.
+    """Numeric Ψ(q, t), γ, η(q, t), the multipliers and the constrained accelerations.
 
     Made by ``NumericModel.constraints``. Like NumericModel, every method takes
-    one state or a batch with a leading sample axis. Baumgarte's stabilization
-    replaces the acceleration constraint Ψ q̈ + Ψ̇ q̇ = 0 by
+    one state or a batch with a leading sample axis, and the time as the keyword
+    ``t`` (a number, or one per sample; it matters for constraints that move with
+    time). Baumgarte's stabilization replaces the acceleration constraint
+    Ψ q̈ + γ = 0 by
 
-        η̈ + 2 α η̇ + β² η = 0   (holonomic rows, η̇ = Ψ q̇),
-        ċ + 2 α c = 0          (Pfaffian rows, c = Ψ q̇),
+        η̈ + 2 α η̇ + β² η = 0   (holonomic rows, η̇ = Ψ q̇ + ∂η/∂t),
+        ċ + 2 α c = 0          (Pfaffian rows, c = Ψ q̇ + ψ₀),
 
     so that a drift away from the constraints decays at the rates α, β (1/s)
-    instead of growing; α = β = 0 is the plain acceleration constraint.
+    instead of growing; α = β = 0 is the plain acceleration constraint. q̈ and λ
+    solve the saddle-point system [M -Ψᵀ; Ψ 0] [q̈; λ] = [f; target], which is
+    regular wherever M is positive definite on the motions the constraints allow
+    (M itself may be singular: a redundant coordinate); where it is not, a
+    ValueError says so.
 
     Example:
         >>> import robodyn as rd
         >>> num = rd.models.cartesian_pendulum().numeric({'m': 1, 'l': 1, 'g': 10})
         >>> qdd, lam = num.constraints.accelerations([0.0, -1.0], [0.0, 0.0])
-        >>> qdd.round(12).tolist(), lam.round(12).tolist()   # hanging at rest: λ = -m g/(2 l)
+        >>> (qdd.round(12) + 0).tolist(), lam.round(12).tolist()  # at rest: λ = -m g/(2 l)
         ([0.0, 0.0], [-5.0])
     """
 
@@ -604,60 +650,92 @@ class NumericConstraints:
         self._c = system._cached("compiled constraints", lambda: _CompiledConstraints(system))
         self._p = model._p
         p = self._p
-        # single-state versions for the ODE right-hand side and the projection
-        self._eta_math = lambda *q: self._c.eta_math(*q, *p)
-        self._J_math = lambda *q: self._c.J_math(*q, *p)
+        # single-state versions for the ODE right-hand side and the projection: (q, time)
+        self._eta_math = lambda q, time: self._c.eta_math(*q, time, *p)
+        self._J_math = lambda q, time: self._c.J_math(*q, time, *p)
+        self._offset_math = lambda q, time: self._c.offset_math(*q, time, *p)
 
     def __repr__(self):
         return f"<NumericConstraints of {self.model.system.name}: {self.m} constraints>"
 
     # -- the constraint functions ------------------------------------------------------
-    def residual(self, q):
-        """η(q) for each constraint (0 for Pfaffian ones): (m,), or (samples, m)."""
+    def residual(self, q, t=0.0):
+        """η(q, t) for each constraint (0 for Pfaffian ones): (m,), or (samples, m).
+
+        Example:
+            >>> import robodyn as rd, sympy as sp
+            >>> x, y = rd.dynamicsymbols('x y')
+            >>> rod = rd.LagrangianSystem([x, y], (x.diff()**2 + y.diff()**2) / 2, 0,
+            ...                           constraints=[x**2 + y**2 - (2 - rd.t)**2])
+            >>> rod.numeric().constraints.residual([0.0, -1.5], t=0.5)   # rod 1.5 long then
+            array([0.])
+        """
         (q,), batch, N = self.model._states(q=q)
-        out = NumericModel._fill(self._c.eta(*q.T, *self._p), N, (self.m,))
+        out = NumericModel._fill(self._c.eta(*q.T, self.model._time(t, N), *self._p), N,
+                                 (self.m,))
         return out if batch else out[0]
 
-    def jacobian(self, q):
-        """Ψ(q): (m, n), or (samples, m, n)."""
+    def jacobian(self, q, t=0.0):
+        """Ψ(q, t): (m, n), or (samples, m, n)."""
         (q,), batch, N = self.model._states(q=q)
-        out = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
+        out = NumericModel._fill(self._c.J(*q.T, self.model._time(t, N), *self._p), N,
+                                 (self.m, self.n))
         return out if batch else out[0]
 
-    def rate_term(self, q, qd):
-        """Ψ̇(q, q̇) q̇: (m,), or (samples, m)."""
-        (q, qd), batch, N = self.model._states(q=q, qd=qd)
-        out = NumericModel._fill(self._c.R(*q.T, *qd.T, *self._p), N, (self.m,))
+    def offsets(self, q, t=0.0):
+        """ψ₀(q, t) (∂η/∂t, or the Pfaffian b): (m,), or (samples, m); zero for
+        constraints that do not move."""
+        (q,), batch, N = self.model._states(q=q)
+        out = NumericModel._fill(self._c.offset(*q.T, self.model._time(t, N), *self._p), N,
+                                 (self.m,))
         return out if batch else out[0]
 
-    def velocity_residual(self, q, qd):
-        """Ψ(q) q̇, zero along an admissible motion: (m,), or (samples, m)."""
+    def rate_term(self, q, qd, t=0.0):
+        """γ = Ψ̇ q̇ + ψ̇₀ (Ψ q̈ + γ = 0): (m,), or (samples, m)."""
         (q, qd), batch, N = self.model._states(q=q, qd=qd)
-        J = NumericModel._fill(self._c.J(*q.T, *self._p), N, (self.m, self.n))
-        out = np.einsum("sij,sj->si", J, qd)
+        out = NumericModel._fill(self._c.R(*q.T, *qd.T, self.model._time(t, N), *self._p),
+                                 N, (self.m,))
+        return out if batch else out[0]
+
+    def velocity_residual(self, q, qd, t=0.0):
+        """Ψ(q, t) q̇ + ψ₀(q, t), zero along an admissible motion: (m,), or (samples, m)."""
+        (q, qd), batch, N = self.model._states(q=q, qd=qd)
+        time = self.model._time(t, N)
+        J = NumericModel._fill(self._c.J(*q.T, time, *self._p), N, (self.m, self.n))
+        offset = NumericModel._fill(self._c.offset(*q.T, time, *self._p), N, (self.m,))
+        out = np.einsum("sij,sj->si", J, qd) + offset
         return out if batch else out[0]
 
     # -- dynamics ------------------------------------------------------------------------
     def accelerations(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
         """The constrained accelerations q̈ and the multipliers λ.
 
-        λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ f + Ψ̇ q̇ + 2α Ψ q̇ + β² η), f = τ + Q - C q̇ - G,
-        and q̈ = M⁻¹ (f + Ψᵀ λ). Returns (q̈, λ): shapes (n,) and (m,), or with a
-        leading sample axis.
+        λ = -(Ψ M⁻¹ Ψᵀ)⁻¹ (Ψ M⁻¹ f + γ + 2α c + β² η), f = τ + Q - C q̇ - G - h_t,
+        c = Ψ q̇ + ψ₀, and q̈ = M⁻¹ (f + Ψᵀ λ), all at time t; computed from the
+        saddle-point system, so that a singular M with regular [M Ψᵀ; Ψ 0] works
+        too. Returns (q̈, λ): shapes (n,) and (m,), or with a leading sample axis.
         """
         model = self.model
         if tau is None:
             tau = np.zeros(self.n)
         alpha, beta = _check_baumgarte(baumgarte)
         (q, qd, tau), batch, N = model._states(q=q, qd=qd, tau=tau)
-        p = self._p
-        M = NumericModel._fill(model._eval("M", *q.T), N, (self.n, self.n))
-        h = NumericModel._fill(model._eval("h", *q.T, *qd.T, model._time(t, N)), N, (self.n,))
-        J = NumericModel._fill(self._c.J(*q.T, *p), N, (self.m, self.n))
-        gamma = NumericModel._fill(self._c.R(*q.T, *qd.T, *p), N, (self.m,))
-        eta = NumericModel._fill(self._c.eta(*q.T, *p), N, (self.m,))
-        target = -gamma - 2 * alpha * np.einsum("sij,sj->si", J, qd) - beta ** 2 * eta
-        qdd, lam = _solve_constrained(M, tau - h, J, target)
+        p, time = self._p, model._time(t, N)
+        M = NumericModel._fill(model._eval("M", *q.T, time), N, (self.n, self.n))
+        h = NumericModel._fill(model._eval("h", *q.T, *qd.T, time), N, (self.n,))
+        J = NumericModel._fill(self._c.J(*q.T, time, *p), N, (self.m, self.n))
+        gamma = NumericModel._fill(self._c.R(*q.T, *qd.T, time, *p), N, (self.m,))
+        eta = NumericModel._fill(self._c.eta(*q.T, time, *p), N, (self.m,))
+        offset = NumericModel._fill(self._c.offset(*q.T, time, *p), N, (self.m,))
+        c = np.einsum("sij,sj->si", J, qd) + offset
+        target = -gamma - 2 * alpha * c - beta ** 2 * eta
+        try:
+            qdd, lam = _solve_constrained(M, tau - h, J, target)
+        except np.linalg.LinAlgError:
+            k = _first_singular(M, J)
+            where = f" at sample {k}, q = {q[k].tolist()}" if batch else \
+                f" at q = {q[0].tolist()}"
+            raise ValueError(_saddle_point_message(model.system.name, where)) from None
         return (qdd, lam) if batch else (qdd[0], lam[0])
 
     def multipliers(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
@@ -667,7 +745,7 @@ class NumericConstraints:
     def constraint_forces(self, q, qd, tau=None, t=0.0, baumgarte=(0.0, 0.0)):
         """Ψᵀ λ, the generalized constraint force: (n,), or (samples, n)."""
         lam = self.multipliers(q, qd, tau, t, baumgarte)
-        J = self.jacobian(q)
+        J = self.jacobian(q, t=t)
         return np.einsum("...ij,...i->...j", J, lam)
 
     def ode_rhs(self, tau_fn=None, baumgarte=(0.0, 0.0)):
@@ -689,7 +767,9 @@ class NumericConstraints:
             values = np.array(kkt(*y.tolist(), time, *p), dtype=float)
             h = values[nn:nn + n]
             J = values[nn + n:nn + n + mn].reshape(m, n)
-            gamma, eta = values[nn + n + mn:nn + n + mn + m], values[nn + n + mn + m:]
+            end = nn + n + mn
+            gamma, eta, offset = values[end:end + m], values[end + m:end + 2 * m], \
+                values[end + 2 * m:]
             if tau_fn is None:
                 b[:n] = -h
             else:  # a copy: a tau_fn that changes q or qd in place must not change y
@@ -699,13 +779,13 @@ class NumericConstraints:
             K[:n, :n] = values[:nn].reshape(n, n)
             K[n:, :n] = J
             K[:n, n:] = -J.T
-            b[n:] = -gamma - 2 * alpha * (J @ qd) - beta ** 2 * eta
+            b[n:] = -gamma - 2 * alpha * (J @ qd + offset) - beta ** 2 * eta
             return np.concatenate([qd, np.linalg.solve(K, b)[:n]])
 
         return rhs
 
-    def project(self, q, qd=None, keep=(), tol=1e-13, max_iter=50):
-        """The nearest state on the constraints: η(q) = 0 and Ψ(q) q̇ = 0.
+    def project(self, q, qd=None, keep=(), tol=1e-13, max_iter=50, t=0.0):
+        """The nearest state on the constraints at time t: η(q, t) = 0, Ψ q̇ + ψ₀ = 0.
 
         Newton's method with minimum-norm steps moves q onto the holonomic
         constraints; then q̇ is replaced by its nearest admissible velocity.
@@ -726,22 +806,23 @@ class NumericConstraints:
         q = check_state(q, "q", self.n, name).astype(float).copy()
         if q.ndim != 1:
             raise ValueError("project takes a single state q, one number per coordinate")
+        time = check_real(t, "t")
         keep = _check_keep(keep, self.n)
         free = np.array([i for i in range(self.n) if i not in keep])
         hol = self._holonomic_rows
         scale = 1.0 + np.max(np.abs(q))
         for _ in range(max_iter):
-            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+            eta = np.array(self._eta_math(q, time), dtype=float)[hol]
             if eta.size == 0 or np.max(np.abs(eta)) <= tol * scale ** 2:
                 break
-            J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)[hol][:, free]
+            J = np.array(self._J_math(q, time), dtype=float).reshape(self.m, self.n)[hol][:, free]
             step = np.linalg.lstsq(J, eta, rcond=None)[0]
             # damped: halve the step until the residual shrinks (a full step from a poor
             # guess can jump to a far worse configuration)
             for _ in range(20):
                 trial = q.copy()
                 trial[free] -= step
-                new = np.array(self._eta_math(*trial), dtype=float)[hol]
+                new = np.array(self._eta_math(trial, time), dtype=float)[hol]
                 if np.all(np.isfinite(new)) and np.linalg.norm(new) < np.linalg.norm(eta):
                     break
                 step = step / 2
@@ -749,7 +830,7 @@ class NumericConstraints:
             if not np.all(np.isfinite(q)):
                 break
         else:
-            eta = np.array(self._eta_math(*q), dtype=float)[hol]
+            eta = np.array(self._eta_math(q, time), dtype=float)[hol]
         if eta.size and not (np.all(np.isfinite(q)) and np.max(np.abs(eta)) <= 1e-9 * scale ** 2):
             raise ValueError(f"q could not be brought onto the constraints of {name} "
                              f"(residual {np.max(np.abs(eta)):.3g} after {max_iter} Newton "
@@ -760,14 +841,15 @@ class NumericConstraints:
         qd = check_state(qd, "qd", self.n, name).astype(float).copy()
         if qd.ndim != 1:
             raise ValueError("project takes a single velocity qd, one number per coordinate")
-        J = np.array(self._J_math(*q), dtype=float).reshape(self.m, self.n)
-        c = J @ qd
+        J = np.array(self._J_math(q, time), dtype=float).reshape(self.m, self.n)
+        offset = np.array(self._offset_math(q, time), dtype=float)
+        c = J @ qd + offset
         qd[free] -= np.linalg.lstsq(J[:, free], c, rcond=None)[0]
-        left = np.max(np.abs(J @ qd)) if self.m else 0.0
+        left = np.max(np.abs(J @ qd + offset)) if self.m else 0.0
         if left > 1e-9 * (1.0 + np.max(np.abs(qd))) * (1.0 + np.max(np.abs(J))):
             raise ValueError(f"qd could not be made admissible for {name} with the "
-                             f"coordinates {sorted(keep)} kept (Ψ q̇ = {left:.3g} is left): "
-                             "keep fewer velocities fixed")
+                             f"coordinates {sorted(keep)} kept (Ψ q̇ + ψ₀ = {left:.3g} is "
+                             "left): keep fewer velocities fixed")
         return q, qd
 
 
@@ -800,17 +882,40 @@ def _check_keep(keep, n):
 def _solve_constrained(M, f, J, target):
     """q̈ and λ from M q̈ = f + Jᵀ λ and J q̈ = target, batched over the first axis.
 
-    With X = M⁻¹ Jᵀ and u = M⁻¹ f: J (u + X λ) = target, so
-    λ = (J X)⁻¹ (target - J u), which is the closed form of the lecture.
+    One solve of the saddle-point system [M -Jᵀ; J 0] [q̈; λ] = [f; target]: the
+    closed form of the lecture, λ = (J M⁻¹ Jᵀ)⁻¹ (target - J M⁻¹ f), where M is
+    regular, and still the answer where M alone is singular but the system is not.
+    A singular system raises numpy's LinAlgError.
     """
-    m = J.shape[1]
-    JT = np.swapaxes(J, 1, 2)
-    X = np.linalg.solve(M, np.concatenate([JT, f[..., None]], axis=2))
-    MinvJT, u = X[..., :m], X[..., m]
-    A = J @ MinvJT
-    lam = np.linalg.solve(A, (target - np.einsum("sij,sj->si", J, u))[..., None])[..., 0]
-    qdd = u + np.einsum("sij,sj->si", MinvJT, lam)
-    return qdd, lam
+    N, m, n = J.shape
+    K = np.zeros((N, n + m, n + m))
+    K[:, :n, :n] = M
+    K[:, :n, n:] = -np.swapaxes(J, 1, 2)
+    K[:, n:, :n] = J
+    x = np.linalg.solve(K, np.concatenate([f, target], axis=1)[..., None])[..., 0]
+    if not np.all(np.isfinite(x)):  # an exactly singular K can slip through as inf
+        raise np.linalg.LinAlgError("singular saddle-point system")
+    return x[:, :n], x[:, n:]
+
+
+def _first_singular(M, J):
+    """The first sample whose saddle-point matrix [M -Jᵀ; J 0] is singular."""
+    N, m, n = J.shape
+    for k in range(N):
+        K = np.block([[M[k], -J[k].T], [J[k], np.zeros((m, m))]])
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(K)
+        if not np.isfinite(cond) or cond > 1e14:
+            return k
+    return 0
+
+
+def _saddle_point_message(name, where):
+    return (f"the constrained accelerations of {name} are not determined{where}: the matrix "
+            "[M Ψᵀ; Ψ 0] is singular there, because M is not positive definite on the "
+            "motions the constraints allow (a coordinate, or a combination of them, that "
+            "neither the kinetic energy nor a constraint pins down) or the constraints are "
+            "dependent (a singular configuration)")
 
 
 class _CompiledConstraints:
@@ -836,17 +941,22 @@ class _CompiledConstraints:
                for e, k in zip(cs.expressions, cs.kinds, strict=True)]
         J = [plain(e) for e in cs.jacobian]
         R = [plain(e) for e in cs.rate_term]
+        offset = [plain(e) for e in cs.offsets]  # ψ₀: Ψ q̇ + ψ₀ = 0
         M = [plain(e) for e in system.mass_matrix]
         C = [plain(e) for e in system.coriolis_matrix]
         G = [plain(e) for e in system.gravity_vector]
         Q = [plain(e) for e in system.forces]
-        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) - sp.Matrix(Q))
-        qp, qvp = [*q, *p], [*q, *v, *p]
+        H = [plain(e) for e in system.rheonomic_terms]
+        h = list(sp.Matrix(n, n, C) * sp.Matrix(v) + sp.Matrix(G) + sp.Matrix(H) - sp.Matrix(Q))
+        # every function takes the time after the state: constraints may move with it
+        qp, qvp = [*q, time, *p], [*q, *v, time, *p]
         self.eta = sp.lambdify(qp, eta, modules="numpy", cse=True)
         self.J = sp.lambdify(qp, J, modules="numpy", cse=True)
         self.R = sp.lambdify(qvp, R, modules="numpy", cse=True)
+        self.offset = sp.lambdify(qp, offset, modules="numpy", cse=True)
         self.eta_math = sp.lambdify(qp, eta, modules="math", cse=True)
         self.J_math = sp.lambdify(qp, J, modules="math", cse=True)
+        self.offset_math = sp.lambdify(qp, offset, modules="math", cse=True)
         # everything the constrained right-hand side needs, in one call (floats, math module)
-        self.kkt_math = sp.lambdify([*q, *v, time, *p], [*M, *h, *J, *R, *eta],
+        self.kkt_math = sp.lambdify([*q, *v, time, *p], [*M, *h, *J, *R, *eta, *offset],
                                     modules="math", cse=True)

@@ -1,7 +1,10 @@
 """Matplotlib figures of a motion: time series, energy, phase portrait, torques, the arm.
 
 Each function draws on the Axes it is given (or on a new figure) and returns
-the Axes, so figures can be combined.
+the Axes, so figures can be combined. Every figure has the course's style
+(``use_course_style``: 150 dpi, text of at least 9 pt, legends clear of the data),
+applied when this module is imported. ``diagram(system)`` draws the labelled
+diagram of a system of the course (module ``robodyn.diagrams``).
 
 Example:
     >>> import robodyn as rd
@@ -19,7 +22,55 @@ import sympy as sp
 
 __all__ = ["plot_time_series", "plot_energy", "plot_phase", "plot_torque_breakdown",
            "plot_arm", "coordinate_label", "coordinate_unit", "chain_points", "arm_points",
-           "plot_tracking_error"]
+           "plot_tracking_error", "use_course_style", "COURSE_STYLE", "COURSE_DPI"]
+# rd.plotting.diagram and rd.plotting.DIAGRAMS come from robodyn.diagrams, loaded on first use
+
+# -- the course's figure style ------------------------------------------------------------
+COURSE_DPI = 150  # committed PNGs stay sharp on a page and a few tens of kB each
+COURSE_STYLE = {
+    "figure.dpi": COURSE_DPI, "savefig.dpi": COURSE_DPI,
+    "font.size": 10.0, "axes.titlesize": 11.0, "axes.labelsize": 10.5,
+    "xtick.labelsize": 10.0, "ytick.labelsize": 10.0,
+    "legend.fontsize": 9.5, "legend.loc": "best", "legend.framealpha": 0.9,
+    "lines.linewidth": 1.6, "savefig.facecolor": "white", "figure.facecolor": "white",
+}
+PAGE_WIDTH = 7.0  # inches: no figure of this module is wider, so its text stays readable
+
+
+def use_course_style():
+    """Apply the course's figure style to matplotlib: 150 dpi, readable text, legends placed clear.
+
+    Importing ``rd.plotting`` applies it already; a notebook's setup cell may call it
+    again (after a ``plt.style.use``, say). In a notebook kernel it also makes the inline
+    backend draw PNG at the figure's dpi (not 'retina', which doubles every stored image).
+    The settings are ``COURSE_STYLE``.
+
+    Example:
+        >>> import matplotlib, robodyn as rd
+        >>> rd.plotting.use_course_style()
+        >>> matplotlib.rcParams["figure.dpi"] >= 150, matplotlib.rcParams["xtick.labelsize"] >= 9
+        (True, True)
+    """
+    matplotlib.rcParams.update(COURSE_STYLE)
+    try:
+        from IPython import get_ipython
+        shell = get_ipython()
+    except ImportError:  # pragma: no cover - IPython comes with the notebook stack
+        shell = None
+    if shell is not None and "inline" in matplotlib.get_backend():
+        from matplotlib_inline.backend_inline import set_matplotlib_formats
+        set_matplotlib_formats("png")
+
+
+use_course_style()  # on import: every figure of the course has the one style
+
+
+def __getattr__(name):
+    # the diagrams live in their own module, which imports this one: load them on first use
+    if name in ("diagram", "DIAGRAMS"):
+        from . import diagrams
+        return getattr(diagrams, name)
+    raise AttributeError(f"module 'robodyn.plotting' has no attribute {name!r}")
 
 
 def coordinate_label(name, order=0):
@@ -61,7 +112,7 @@ def _with_unit(label, units):
 
 def _axes(ax):
     if ax is None:
-        _, ax = plt.subplots(figsize=(6.4, 3.2), layout="constrained")
+        _, ax = plt.subplots(figsize=(6.4, 3.2), layout="constrained", dpi=COURSE_DPI)
     elif not isinstance(ax, matplotlib.axes.Axes):
         raise TypeError(f"ax must be a matplotlib Axes or None, got {type(ax).__name__}")
     return ax
@@ -70,12 +121,23 @@ def _axes(ax):
 def _joint_axes(axes, n, height):
     """One panel per joint, side by side: the given Axes (n of them) or a new figure's."""
     if axes is None:
-        _, axes = plt.subplots(1, n, figsize=(4.6 * n, height), layout="constrained",
-                               squeeze=False, sharex=True)
+        _, axes = plt.subplots(1, n, figsize=(min(4.6 * n, PAGE_WIDTH), height),
+                               layout="constrained", squeeze=False, sharex=True, dpi=COURSE_DPI)
         return list(axes[0])
     if len(axes) != n:
         raise ValueError(f"axes must hold {n} Axes, one per joint, got {len(axes)}")
     return axes
+
+
+def _panel_legend(axes, own_figure):
+    """One legend for the joint panels: below them, clear of the data, when the figure is
+    this module's own; in the first panel where it fits best on a figure the caller gave."""
+    if own_figure:
+        handles, labels = axes[0].get_legend_handles_labels()
+        axes[0].figure.legend(handles, labels, loc="outside lower center",
+                              ncol=min(len(labels), 3))
+    else:
+        axes[0].legend(loc="best")
 
 
 def _label_joint_panel(ax, j, coordinate, ylabel):
@@ -112,7 +174,7 @@ def plot_time_series(traj, which="q", ax=None):
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(_with_unit(["coordinates", "velocities", "accelerations"][orders[which]],
                              (coordinate_unit(n, orders[which]) for n in traj.coordinates)))
-    ax.legend(loc="upper right")
+    ax.legend(loc="best")
     ax.grid(alpha=0.3)
     return ax
 
@@ -177,7 +239,7 @@ def plot_phase(traj, coordinate=0, ax=None):
     ax.plot(traj.q[0, k], traj.qd[0, k], "o", color="C0", label="start")
     ax.set_xlabel(_with_unit(coordinate_label(names[k]), [coordinate_unit(names[k])]))
     ax.set_ylabel(_with_unit(coordinate_label(names[k], 1), [coordinate_unit(names[k], 1)]))
-    ax.legend(loc="upper right")
+    ax.legend(loc="best")
     ax.grid(alpha=0.3)
     return ax
 
@@ -206,6 +268,7 @@ def plot_torque_breakdown(breakdown, axes=None):
     if not all(hasattr(breakdown, a) for a in ("t", "total", "inertial", "coordinates")):
         raise TypeError(f"breakdown must come from rd.torque_breakdown, "
                         f"got {type(breakdown).__name__}")
+    own = axes is None
     axes = _joint_axes(axes, len(breakdown.coordinates), height=3.4)
     t = breakdown.t
     for j, ax in enumerate(axes):
@@ -215,7 +278,7 @@ def plot_torque_breakdown(breakdown, axes=None):
                 ax.plot(t, values, color=color, label=label)
         ax.plot(t, breakdown.total[:, j], "k--", lw=1.5, label="total $\\tau$")
         _label_joint_panel(ax, j, breakdown.coordinates[j], "torque [N m]")
-    axes[0].legend(fontsize=8, loc="best")
+    _panel_legend(axes, own)
     return axes
 
 
@@ -297,7 +360,7 @@ def plot_arm(traj, snapshots=6, ax=None):
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="best")
     ax.grid(alpha=0.3)
     return ax
 
@@ -339,6 +402,7 @@ def plot_tracking_error(runs, reference, expected=None, axes=None):
     first = next(iter(runs.values()))
     _check_trajectory(first)
     n = first.q.shape[1]
+    own = axes is None
     axes = _joint_axes(axes, n, height=3.2)
     for k, (label, traj) in enumerate(runs.items()):
         _check_trajectory(traj)
@@ -353,5 +417,5 @@ def plot_tracking_error(runs, reference, expected=None, axes=None):
     for j, ax in enumerate(axes):
         ax.axhline(0.0, color="0.6", lw=0.8)
         _label_joint_panel(ax, j, first.coordinates[j], "error $q_d - q$ [rad]")
-    axes[0].legend(fontsize=8, loc="best")
+    _panel_legend(axes, own)
     return axes

@@ -117,10 +117,10 @@ def _applied(tau_fn, time, q, qd):
                      for ti, qi, vi in zip(time, q, qd, strict=True)], dtype=float)
 
 
-def _check_mass_matrix(model, q0):
+def _check_mass_matrix(model, q0, t0=0.0):
     """M(q0) must be positive definite (T > 0 for every motion): else q̈ is not determined,
     and the generated right-hand side would divide by zero or integrate nonsense."""
-    M = model.mass_matrix(q0)
+    M = model.mass_matrix(q0, t=t0)
     try:
         np.linalg.cholesky(M)  # succeeds exactly for a positive definite M
         return
@@ -140,6 +140,32 @@ METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "odeint")
 DEFAULT_BAUMGARTE = (10.0, 10.0)
 """Baumgarte's rates (α, β) in 1/s for constrained simulation: a constraint error decays
 like e^(-10 t), fast against the swing of a pendulum yet not stiff for the integrator."""
+
+
+def _check_constrained_mass_matrix(model, q0, t0):
+    """With constraints, M need only be positive definite on the motions they allow
+    (Ψ(q0) v = 0): then [M Ψᵀ; Ψ 0] is regular, even where M alone is singular (a
+    redundant coordinate the kinetic energy does not see)."""
+    M = model.mass_matrix(q0, t=t0)
+    try:
+        np.linalg.cholesky(M)
+        return
+    except np.linalg.LinAlgError:
+        pass
+    J = model.constraints.jacobian(q0, t=t0)
+    _, sv, vt = np.linalg.svd(J)
+    rank = int(np.sum(sv > 1e-9 * max(sv.max(initial=0.0), 1e-300)))
+    Z = vt[rank:].T  # a basis of the admissible velocities
+    reduced = np.linalg.eigvalsh(Z.T @ M @ Z)
+    scale = max(np.max(np.abs(M)), 1e-300)
+    if reduced.size and reduced.min() > 1e-12 * scale:
+        return
+    eig = np.round(np.linalg.eigvalsh(M), 9).tolist()
+    raise ValueError(f"M(q0) of {model.system.name} is singular or not positive definite "
+                     f"(its eigenvalues are {eig}), and the constraints do not make up for it: "
+                     "some motion they allow has no kinetic energy, so [M Ψᵀ; Ψ 0] is "
+                     "singular and the accelerations are not determined; check the kinetic "
+                     "energy, the constraints and the parameters")
 
 
 def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
@@ -169,7 +195,13 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
             round-off drift is never corrected.
 
     M(q0) must be positive definite (the kinetic energy positive for every
-    motion), else this is a ValueError.
+    motion), else this is a ValueError; with constraints, on the motions they
+    allow only (a redundant coordinate that T does not see is fine).
+
+    The energies, the forces and the constraints may hold time t explicitly (a
+    support that moves, a rod pulled in): they are evaluated at the time of each
+    step, and `energy` at each sample's time. A moving constraint does work, so
+    the energy then changes by the work of the constraint forces.
 
     A constrained system (made with ``constraints=[...]``) is integrated with
     all its coordinates, the multipliers solved from the acceleration-level
@@ -222,7 +254,10 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     elif not (isinstance(method, type) and issubclass(method, OdeSolver)):
         raise TypeError(f"method must be one of {', '.join(map(repr, METHODS))} or an "
                         f"OdeSolver subclass, got {method!r}")
-    _check_mass_matrix(model, q0)
+    if model.system.constraints is None:
+        _check_mass_matrix(model, q0, t0)
+    else:
+        _check_constrained_mass_matrix(model, q0, t0)
     tau_fn = _tau_function(tau, n, name)
     if tau_fn is not None:
         tau_fn = _checked_tau(tau_fn, n, t0, q0, qd0)
@@ -241,7 +276,8 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
     time = sol.t
     applied = _applied(tau_fn, time, q, qd)
     qdd = model.forward_dynamics(q, qd, applied, t=time)
-    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
+    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied,
+                      energy=model.energy(q, qd, t=time),
                       coordinates=[str(c.func) for c in model.system.coordinates], model=model)
 
 
@@ -268,7 +304,8 @@ def _integrate(fun, t_span, y0, t_eval, method, rtol, atol, max_step, name):
     except np.linalg.LinAlgError:  # the constrained right-hand side's saddle-point solve
         raise RuntimeError(f"the constraints of {name} became dependent near t = "
                            f"{reached[0]:g} (a singular configuration: the multipliers are "
-                           "not determined there), or M(q) singular") from None
+                           "not determined there), or M(q) stopped being positive definite "
+                           "on the motions they allow ([M Ψᵀ; Ψ 0] singular)") from None
     if not sol.success:
         stop = reached[0] if sol.t_stop is None else sol.t_stop
         raise RuntimeError(f"the integration of {name} stopped at t = {stop:g}: "
@@ -310,17 +347,18 @@ def _solve(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
     return _Solution(times[keep], y[keep].T, True, info["message"])
 
 
-def _admissible_start(nc, q0, qd0, name):
-    """(q0, qd0) projected onto the constraints: silently if round-off close, with a
+def _admissible_start(nc, q0, qd0, name, t0=0.0):
+    """(q0, qd0) projected onto the constraints at t0: silently if round-off close, with a
     ConstraintWarning if a little off, a ValueError if far off or at a singular point."""
     try:
-        q, qd = nc.project(q0, qd0)
+        q, qd = nc.project(q0, qd0, t=t0)
     except ValueError as exc:
         raise ValueError(f"q0 = {q0.tolist()} cannot be brought onto the constraints of "
                          f"{name}: {exc}") from None
     for label, given, fixed, what in [
-            ("q0", q0, q, f"η(q0) = {np.round(nc.residual(q0), 6).tolist()}"),
-            ("qd0", qd0, qd, f"Ψ(q0) qd0 = {np.round(nc.velocity_residual(q, qd0), 6).tolist()}")]:
+            ("q0", q0, q, f"η(q0) = {np.round(nc.residual(q0, t=t0), 6).tolist()}"),
+            ("qd0", qd0, qd, "Ψ(q0) qd0 + ψ₀ = "
+                             f"{np.round(nc.velocity_residual(q, qd0, t=t0), 6).tolist()}")]:
         moved = np.max(np.abs(fixed - given))
         size = 1.0 + np.max(np.abs(given))
         if moved > 1e-3 * size:
@@ -333,7 +371,7 @@ def _admissible_start(nc, q0, qd0, name):
                 f"{label} = {given.tolist()} is slightly off the constraints of {name} "
                 f"({what}); it was projected onto them: {label} = "
                 f"{np.round(fixed, 9).tolist()}", ConstraintWarning, stacklevel=4)
-    J = nc.jacobian(q)
+    J = nc.jacobian(q, t=t0)
     rank = np.linalg.matrix_rank(J, tol=1e-9 * max(np.max(np.abs(J)), 1e-300))
     if rank < nc.m:
         raise ValueError(
@@ -350,7 +388,7 @@ def _simulate_constrained(model, q0, qd0, t_span, t_eval, tau_fn, baumgarte, opt
     if baumgarte is None:
         baumgarte = DEFAULT_BAUMGARTE
     _check_baumgarte(baumgarte)
-    q0, qd0 = _admissible_start(nc, q0, qd0, name)
+    q0, qd0 = _admissible_start(nc, q0, qd0, name, t_span[0])
     sol = _integrate(nc.ode_rhs(tau_fn, baumgarte), t_span, np.concatenate([q0, qd0]),
                      t_eval=t_eval, name=name, **options)
     q, qd, time = sol.y[:n].T.copy(), sol.y[n:].T.copy(), sol.t
@@ -358,8 +396,9 @@ def _simulate_constrained(model, q0, qd0, t_span, t_eval, tau_fn, baumgarte, opt
     # the multipliers the integration used (with the stabilization terms), so that
     # M q̈ + C q̇ + G = τ + Q + Ψᵀλ holds exactly at every sample
     qdd, lam = nc.accelerations(q, qd, applied, t=time, baumgarte=baumgarte)
-    forces = np.einsum("sij,si->sj", nc.jacobian(q), lam)
-    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied, energy=model.energy(q, qd),
+    forces = np.einsum("sij,si->sj", nc.jacobian(q, t=time), lam)
+    return Trajectory(t=time, q=q, qd=qd, qdd=qdd, tau=applied,
+                      energy=model.energy(q, qd, t=time),
                       coordinates=[str(c.func) for c in model.system.coordinates],
                       model=model, multipliers=lam, constraint_forces=forces)
 
@@ -435,6 +474,9 @@ def torque_breakdown(system, motion, t=None, params=None, external=None):
         external: extra generalized forces acting on the system (e.g. Jᵀ F from
             a load at the tool): an array (samples, n) or a function (t, q, q̇).
 
+    A constrained system is a ValueError: its torques along a motion are not
+    unique, and its constraint forces are not one of the parts.
+
     Example:
         >>> import numpy as np, robodyn as rd
         >>> pend = rd.models.pendulum()
@@ -446,6 +488,12 @@ def torque_breakdown(system, motion, t=None, params=None, external=None):
     """
     model = _numeric_model(system, params)
     n, name = model.n, model.system.name
+    if model.system.constraints is not None:
+        raise ValueError(
+            f"torque_breakdown splits the torques of an unconstrained system, but {name} has "
+            "constraints: along a motion its joint torques are not unique (any constraint "
+            "force Ψᵀλ can be added to them); a simulated Trajectory carries the constraint "
+            "forces it used, traj.constraint_forces, and the multipliers, traj.multipliers")
     if isinstance(motion, Trajectory):
         if t is not None:
             raise ValueError("t must be None when motion is a Trajectory (it has its own times)")
