@@ -16,7 +16,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import ODEintWarning, OdeSolver, odeint, solve_ivp
 
 from ._validate import check_array, check_real, check_state, plural
 from .constraints import ConstraintWarning
@@ -132,6 +131,14 @@ def _check_mass_matrix(model, q0, t0=0.0):
                      f"eigenvalues are {eig}), so the accelerations are not determined: "
                      "check the kinetic energy, which must be positive for every motion, "
                      f"and the parameters (a mass or inertia of 0 or less?): {values}")
+
+
+def _scipy_integrate():
+    """scipy.integrate, imported on first use: it takes about a second to import, which
+    `import robodyn` (a notebook's first cell) should not pay."""
+    import scipy.integrate
+
+    return scipy.integrate
 
 
 METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "odeint")
@@ -251,7 +258,7 @@ def simulate(system, q0, qd0, t_span, params=None, tau=None, t_eval=None,
         if method not in METHODS:
             raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
                              f"got {method!r}")
-    elif not (isinstance(method, type) and issubclass(method, OdeSolver)):
+    elif not (isinstance(method, type) and issubclass(method, _scipy_integrate().OdeSolver)):
         raise TypeError(f"method must be one of {', '.join(map(repr, METHODS))} or an "
                         f"OdeSolver subclass, got {method!r}")
     if model.system.constraints is None:
@@ -324,17 +331,17 @@ class _Solution:
 
 def _solve(fun, t_span, y0, t_eval, method, rtol, atol, max_step):
     if method != "odeint":
-        sol = solve_ivp(fun, t_span, y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                        max_step=max_step)
+        sol = _scipy_integrate().solve_ivp(fun, t_span, y0, method=method, t_eval=t_eval,
+                                           rtol=rtol, atol=atol, max_step=max_step)
         return _Solution(sol.t, sol.y, sol.success, sol.message)
     # odeint reports at the times it is given, starting from the initial one
     times = t_eval if t_eval[0] == t_span[0] else np.concatenate([[t_span[0]], t_eval])
     with warnings.catch_warnings():
         # odeint's own warning repeats what the message below says in words
-        warnings.filterwarnings("ignore", category=ODEintWarning)
+        warnings.filterwarnings("ignore", category=_scipy_integrate().ODEintWarning)
         # tcrit: never step (and call tau) beyond the end; mxstep: samples may lie far
         # apart (t_eval=[0, 20]), and solve_ivp has no limit of steps between them either
-        y, info = odeint(fun, y0, times, tfirst=True, rtol=rtol, atol=atol,
+        y, info = _scipy_integrate().odeint(fun, y0, times, tfirst=True, rtol=rtol, atol=atol,
                          full_output=True, hmax=0.0 if np.isinf(max_step) else max_step,
                          tcrit=[t_span[1]], mxstep=1_000_000)
     keep = slice(len(times) - len(t_eval), None)

@@ -1,0 +1,27 @@
+"""`import robodyn` stays light: a notebook's first cell pays for nothing it does not use."""
+
+import json
+import subprocess
+import sys
+
+
+def test_import_robodyn_loads_nothing_heavy():
+    probe = ("import json, sys, robodyn\n"
+             "print(json.dumps(sorted(m for m in ('scipy', 'scipy.integrate', 'matplotlib', "
+             "'ipywidgets', 'nbformat', 'nbclient', 'sympy.physics.mechanics') "
+             "if m in sys.modules)))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == []
+
+
+def test_the_heavy_parts_load_when_used():
+    probe = ("import sys, robodyn as rd\n"
+             "traj = rd.simulate(rd.models.pendulum(), [0.1], [0.0], (0, 0.1),\n"
+             "                   params={'m': 1, 'l': 1, 'g': 9.81})\n"
+             "print('scipy.integrate' in sys.modules, len(traj.t) > 1)")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["True", "True"]
