@@ -292,8 +292,9 @@ def test_feedback_is_reproducible_and_fast():
 
 def test_feedback_display():
     ok, bad = compare(m, m), compare("m", m)
-    assert str(ok).startswith("[PASS]") and str(bad).startswith("[FAIL]")
-    assert str(compare(None, m)).startswith("[NOT ATTEMPTED]")
+    assert str(ok) == "✔ Correct." and str(bad).startswith("✘ Not yet: ")
+    assert str(compare(None, m)).startswith("… Not attempted yet")
+    assert str(compare("m", m)).startswith("✘ Not yet: your answer is a string")
     assert "Correct" in ok._repr_html_() and "Not yet" in bad._repr_html_()
     wrong = compare(-m * g, m * g, mistakes={"<b>bold</b> & co": -m * g})
     assert "&lt;b&gt;" in wrong._repr_html_()

@@ -31,7 +31,8 @@ t = rd.t
 x = rd.dynamicsymbols("x")
 xd, xdd = x.diff(t), x.diff(t, 2)
 m, k, c, g = sp.symbols("m k c g", positive=True)
-k1, k2, w, Y = sp.symbols("k1 k2 w Y", positive=True)
+k1, k2, Y = sp.symbols("k1 k2 Y", positive=True)
+w = sp.Symbol("omega", positive=True)      # the driving frequency ω
 beta = sp.Symbol("beta", positive=True)
 BY_NAME = {s.name: s for s in (m, k, c, g, k1, k2, w, Y, beta)}
 
@@ -359,16 +360,16 @@ def test_shaken_wall_amplitude_by_matching_cos_and_sin():
 
 
 def test_shaken_wall_amplitude_matches_a_long_simulation():
-    values = {"m": 0.8, "k": 5.0, "c": 0.6, "w": 2.1, "Y": 0.05}
+    values = {"m": 0.8, "k": 5.0, "c": 0.6, "omega": 2.1, "Y": 0.05}
 
     def newton(time, y):                      # m ẍ = -c ẋ - k (x - Y cos wt)
-        wall = values["Y"] * np.cos(values["w"] * time)
+        wall = values["Y"] * np.cos(values["omega"] * time)
         return [y[1], (-values["c"] * y[1] - values["k"] * (y[0] - wall)) / values["m"]]
 
     tail = np.linspace(80.0, 100.0, 4001)     # the transient decays like exp(-0.375 t)
     sol = solve_ivp(newton, (0.0, 100.0), [0.02, 0.0], t_eval=tail, rtol=1e-11, atol=1e-13,
                     method="DOP853")
-    basis = np.column_stack([np.cos(values["w"] * tail), np.sin(values["w"] * tail)])
+    basis = np.column_stack([np.cos(values["omega"] * tail), np.sin(values["omega"] * tail)])
     (a, b), *_ = np.linalg.lstsq(basis, sol.y[0], rcond=None)
     assert np.max(np.abs(basis @ [a, b] - sol.y[0])) < 1e-9
     X = expected("shaken_wall_amplitude").subs({BY_NAME[n]: v for n, v in values.items()})
@@ -413,7 +414,7 @@ def test_solution_cells_are_the_answers_and_pass():
     nb = nbformat.read(NOTEBOOK, as_version=4)
     solutions = [c.source for c in nb.cells if "solution" in c.metadata.get("tags", [])]
     assert len(solutions) == 5
-    scope = {"sp": sp, "np": np, "t": t, "x": x, **BY_NAME}
+    scope = {"sp": sp, "np": np, "t": t, "x": x, **BY_NAME, "w": w}   # w: the symbol ω
     for source in solutions:
         exec(source, scope)
     assert ex.two_springs_eom.check(scope["answer_two"]).passed

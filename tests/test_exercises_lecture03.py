@@ -27,7 +27,7 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "lectures" / "03_pendulum.ipynb
 t = rd.t
 th = rd.dynamicsymbols("theta")
 r = rd.dynamicsymbols("r")
-m, g, R, ell, d, k, l_0 = sp.symbols("m g R ell d k l_0", positive=True)
+m, g, R, l, d, k, l_0 = sp.symbols("m g R l d k l_0", positive=True)
 thd, thdd = th.diff(t), th.diff(t, 2)
 rdot, rddot = r.diff(t), r.diff(t, 2)
 NAMES = ["hoop_eom", "offset_rod_frequency", "composite_period", "spring_pendulum_misprint",
@@ -142,20 +142,20 @@ def test_hoop_generic_slips_are_diagnosed(answer, fragment):
 
 # -- 3.2 the rod pivoted off its end --------------------------------------------------------------
 
-OMEGA_ROD = sp.sqrt(12 * g * d / (ell**2 + 12 * d**2))
+OMEGA_ROD = sp.sqrt(12 * g * d / (l**2 + 12 * d**2))
 
 
 def test_offset_rod_expected_agrees_with_lagranges_method_and_simulation():
     s = sp.Symbol("s")
-    about_centre = sp.integrate(m / ell * s**2, (s, -ell / 2, ell / 2))
-    about_pivot = sp.integrate(m / ell * s**2, (s, d - ell / 2, d + ell / 2))
+    about_centre = sp.integrate(m / l * s**2, (s, -l / 2, l / 2))
+    about_pivot = sp.integrate(m / l * s**2, (s, d - l / 2, d + l / 2))
     assert sp.simplify(about_pivot - about_centre - m * d**2) == 0     # parallel axes
     eom = swinging_bodies([(m, d, about_centre)], g)
     omega = small_angle_omega(eom)
     assert sp.simplify(omega - ex.offset_rod_frequency.expected_answer()) == 0
     # d = ℓ/2 is the page's rod, √(3g/(2ℓ))
-    assert sp.simplify(omega.subs(d, ell / 2) - sp.sqrt(3 * g / (2 * ell))) == 0
-    for values in ({m: 0.7, ell: 1.3, d: 0.2, g: 9.81}, {m: 2.0, ell: 0.9, d: 0.45, g: 9.81}):
+    assert sp.simplify(omega.subs(d, l / 2) - sp.sqrt(3 * g / (2 * l))) == 0
+    for values in ({m: 0.7, l: 1.3, d: 0.2, g: 9.81}, {m: 2.0, l: 0.9, d: 0.45, g: 9.81}):
         w = float(ex.offset_rod_frequency.expected_answer().subs(values))
         inertia = float(about_pivot.subs(values))
         weight = float((m * g * d).subs(values))
@@ -165,9 +165,9 @@ def test_offset_rod_expected_agrees_with_lagranges_method_and_simulation():
 
 @pytest.mark.parametrize("answer", [
     OMEGA_ROD,
-    sp.sqrt(g * d / (ell**2 / 12 + d**2)),
-    sp.sqrt(m * g * d / (m * ell**2 / 12 + m * d**2)),      # m cancels
-    2 * sp.sqrt(3 * g * d) / sp.sqrt(ell**2 + 12 * d**2),
+    sp.sqrt(g * d / (l**2 / 12 + d**2)),
+    sp.sqrt(m * g * d / (m * l**2 / 12 + m * d**2)),      # m cancels
+    2 * sp.sqrt(3 * g * d) / sp.sqrt(l**2 + 12 * d**2),
 ])
 def test_offset_rod_accepts_right_answers(answer):
     fb = ex.offset_rod_frequency.check(answer)
@@ -176,10 +176,10 @@ def test_offset_rod_accepts_right_answers(answer):
 
 @pytest.mark.parametrize("answer, fragment", [
     (sp.sqrt(g / d), "point mass at the distance d"),
-    (sp.sqrt(12 * g * d / ell**2), "inertia about the centre of mass alone"),
-    (sp.sqrt(g * d / (ell**2 / 3 + d**2)), "inertia about the END"),
-    (OMEGA_ROD / (2 * sp.pi), "frequency f = ω/(2π) in hertz"),
-    (12 * g * d / (ell**2 + 12 * d**2), "that is ω², not ω"),
+    (sp.sqrt(12 * g * d / l**2), "inertia about the centre of mass alone"),
+    (sp.sqrt(g * d / (l**2 / 3 + d**2)), "inertia about the END"),
+    (OMEGA_ROD / (2 * sp.pi), "frequency f = ω_n/(2π) in hertz"),
+    (12 * g * d / (l**2 + 12 * d**2), "that is ω_n², not ω_n"),
 ])
 def test_offset_rod_rejects_listed_mistakes_with_their_hint(answer, fragment):
     fb = ex.offset_rod_frequency.check(answer)
@@ -187,7 +187,7 @@ def test_offset_rod_rejects_listed_mistakes_with_their_hint(answer, fragment):
 
 
 def test_offset_rod_generic_slips():
-    fb = ex.offset_rod_frequency.check(sp.sqrt(12 * g * d / (ell**2 + 12 * d**2)) * 2)
+    fb = ex.offset_rod_frequency.check(sp.sqrt(12 * g * d / (l**2 + 12 * d**2)) * 2)
     assert not fb.passed and "twice the right value" in fb.message
     fb = ex.offset_rod_frequency.check(2 * sp.pi / OMEGA_ROD)           # the period
     assert not fb.passed and "differs from the right answer" in fb.message
@@ -385,11 +385,11 @@ def physical_verdicts():
     light = swinging_bodies([(m, 0.9, 0)], g)
     out.append(verdict(period_of(light, {m: 0.5, g: 9.81}), period_of(light, {m: 1.0, g: 9.81})))
     out.append(verdict(period_of(light, {m: 0.5, g: 9.81}), period_of(light, {m: 0.5, g: 1.62})))
-    rod = {m: 0.8, ell: 1.1, g: 9.81}
-    at_end = swinging_bodies([(m, ell / 2, m * ell**2 / 12)], g)
-    at_quarter = swinging_bodies([(m, ell / 4, m * ell**2 / 12)], g)
+    rod = {m: 0.8, l: 1.1, g: 9.81}
+    at_end = swinging_bodies([(m, l / 2, m * l**2 / 12)], g)
+    at_quarter = swinging_bodies([(m, l / 4, m * l**2 / 12)], g)
     out.append(verdict(period_of(at_end, rod), period_of(at_quarter, rod)))
-    putty = swinging_bodies([(m, ell / 2, m * ell**2 / 12), (0.3, ell / 2, 0)], g)
+    putty = swinging_bodies([(m, l / 2, m * l**2 / 12), (0.3, l / 2, 0)], g)
     out.append(verdict(period_of(at_end, rod), period_of(putty, rod)))
     small = simulated_period(1.0, lambda q: 9.81 * np.sin(q), math.radians(5))
     large = simulated_period(1.0, lambda q: 9.81 * np.sin(q), math.radians(40))
@@ -476,11 +476,11 @@ def test_wrong_shapes_are_refused_with_a_message(name, answer):
 
 
 def test_unknown_symbols_are_named_with_the_exercise_symbols():
-    fb = ex.hoop_eom.check(HOOP + sp.Symbol("l"))
-    assert fb.status == "invalid" and "uses l" in fb.message
+    fb = ex.hoop_eom.check(HOOP + sp.Symbol("L"))            # no symbol of any exercise
+    assert fb.status == "invalid" and "uses L" in fb.message
     assert "R, g, m and theta(t)" in fb.message
     # the symbols of the other exercises are known, but they do not cancel here
-    fb = ex.hoop_eom.check(HOOP.subs(R, ell))
+    fb = ex.hoop_eom.check(HOOP.subs(R, l))
     assert not fb.passed
 
 

@@ -45,7 +45,7 @@ def particle(constraint, push=(0, 0)):
     """(λ in the page's convention, sympy's λ, the LagrangesMethod) for a point mass m at
     (x, y) with gravity g along -y, a constant applied force `push` and one holonomic
     constraint. sympy writes its equations as ... + Ψᵀλ_sympy = Q, the page as
-    ... = τ + Ψᵀλ, so λ = -λ_sympy."""
+    ... = τ + Q + Ψᵀλ, so λ = -λ_sympy."""
     N = me.ReferenceFrame("N")
     O = me.Point("O")
     O.set_vel(N, 0)

@@ -27,7 +27,7 @@ ex = rd.checking.exercises("06")
 t = rd.t
 th1, th2 = rd.dynamicsymbols("theta1 theta2")
 phi1, phi2 = rd.dynamicsymbols("phi1 phi2")
-d1, d2, Fc1, Fc2, eps = sp.symbols("d1 d2 Fc1 Fc2 eps", positive=True)
+c1, c2, tau_C1, tau_C2, eps = sp.symbols("c1 c2 tau_C1 tau_C2 eps", positive=True)
 l1, l2, a, F_n = sp.symbols("l1 l2 a F_n", positive=True)
 N1, N2, J_m1, J_m2 = sp.symbols("N1 N2 J_m1 J_m2", positive=True)
 p1, p2 = phi1.diff(t), phi2.diff(t)
@@ -79,8 +79,8 @@ def test_absolute_angle_friction_is_kanes_generalized_active_force():
     # each bearing's torque on its outer link, from the relative angular velocity of its sides
     rel1 = A1.ang_vel_in(N).dot(N.z)
     rel2 = A2.ang_vel_in(A1).dot(N.z)
-    base = -(d1 * rel1 + Fc1 * sp.tanh(rel1 / eps))
-    elbow = -(d2 * rel2 + Fc2 * sp.tanh(rel2 / eps))
+    base = -(c1 * rel1 + tau_C1 * sp.tanh(rel1 / eps))
+    elbow = -(c2 * rel2 + tau_C2 * sp.tanh(rel2 / eps))
     loads = [(A1, base * N.z - elbow * N.z), (A2, elbow * N.z)]   # the elbow reacts on link 1
     kane = me.KanesMethod(N, q_ind=[phi1, phi2], u_ind=[u1, u2],
                           kd_eqs=[p1 - u1, p2 - u2])
@@ -93,9 +93,10 @@ def test_absolute_angle_friction_is_the_relative_one_transformed():
     """θ = A φ (θ1 = φ1, θ2 = φ2 - φ1), so the generalized force transforms as Q_φ = Aᵀ Q_θ."""
     rough = rd.models.planar_arm(2, friction="both", epsilon=0)       # exact sgn
     par = rough.parameters
+    # the library's names of its friction parameters, mapped to the course's
     Q_theta = sp.Matrix(rough.forces).xreplace({par[k]: v for k, v in
                                                 zip(("d1", "d2", "Fc1", "Fc2"),
-                                                    (d1, d2, Fc1, Fc2))})
+                                                    (c1, c2, tau_C1, tau_C2))})
     Q_theta = Q_theta.replace(sp.sign, lambda x: sp.tanh(x / eps))     # the smoothed law
     A = sp.Matrix([[1, 0], [-1, 1]])
     to_phi = {w1: p1, w2: p2 - p1}
@@ -104,7 +105,7 @@ def test_absolute_angle_friction_is_the_relative_one_transformed():
     # and it only takes energy out: Q·φ̇ = -(heat of both bearings)
     power = (expected("absolute_angle_friction").T * sp.Matrix([p1, p2]))[0]
     w = p2 - p1
-    heat = d1 * p1**2 + d2 * w**2 + Fc1 * p1 * sp.tanh(p1 / eps) + Fc2 * w * sp.tanh(w / eps)
+    heat = c1 * p1**2 + c2 * w**2 + tau_C1 * p1 * sp.tanh(p1 / eps) + tau_C2 * w * sp.tanh(w / eps)
     assert sp.expand(power + heat) == 0
 
 
@@ -204,7 +205,7 @@ def test_every_listed_mistake_fails_with_its_hint(name):
 
 @pytest.mark.parametrize("name", FORMULAS)
 def test_listed_mistakes_differ_from_the_answer_and_from_each_other(name):
-    symbols = [d1, d2, Fc1, Fc2, eps, l1, l2, a, F_n, N1, N2, J_m1, J_m2]
+    symbols = [c1, c2, tau_C1, tau_C2, eps, l1, l2, a, F_n, N1, N2, J_m1, J_m2]
     funcs = [th1, th2, phi1, phi2]
     values = []
     for candidate in [expected(name), *mistakes(name).values()]:
@@ -236,7 +237,7 @@ def test_strings_and_dicts_are_invalid(name, answer):
 
 
 @pytest.mark.parametrize("name, answer", [
-    ("absolute_angle_friction", -d1 * p1),
+    ("absolute_angle_friction", -c1 * p1),
     ("forearm_push_torques", F_n * sp.Matrix([a, a, a])),
     ("belt_reflected_inertia", N1**2 * J_m1 + N2**2 * J_m2),
 ])
@@ -263,13 +264,13 @@ def s_(x):
 
 
 def _Q(elbow=None, coulomb=s_):
-    e = -d2 * W - Fc2 * coulomb(W) if elbow is None else elbow
-    return sp.Matrix([-d1 * p1 - Fc1 * coulomb(p1) - e, e])
+    e = -c2 * W - tau_C2 * coulomb(W) if elbow is None else elbow
+    return sp.Matrix([-c1 * p1 - tau_C1 * coulomb(p1) - e, e])
 
 
 def test_absolute_angle_friction_accepts_right_answers():
     for answer in [_Q(), _Q().applyfunc(sp.expand),
-                   _Q(-d2 * W + Fc2 * sp.tanh((p1 - p2) / eps)),          # tanh is odd
+                   _Q(-c2 * W + tau_C2 * sp.tanh((p1 - p2) / eps)),          # tanh is odd
                    _Q(coulomb=lambda x: (sp.exp(2 * x / eps) - 1) / (sp.exp(2 * x / eps) + 1)),
                    [_Q()[0], _Q()[1]]]:
         fb = ex.absolute_angle_friction.check(answer)
@@ -278,11 +279,11 @@ def test_absolute_angle_friction_accepts_right_answers():
 
 @pytest.mark.parametrize("answer, fragment", [
     (-_Q(), "sign"),
-    (sp.Matrix([-d1 * p1 - Fc1 * s_(p1), -d2 * p2 - Fc2 * s_(p2)]), "relative-angle model"),
-    (sp.Matrix([-d1 * p1 - Fc1 * s_(p1), -d2 * W - Fc2 * s_(W)]), "third law"),
-    (_Q(-d2 * W - Fc2 * s_(p2)), "not φ̇2"),
+    (sp.Matrix([-c1 * p1 - tau_C1 * s_(p1), -c2 * p2 - tau_C2 * s_(p2)]), "relative-angle model"),
+    (sp.Matrix([-c1 * p1 - tau_C1 * s_(p1), -c2 * W - tau_C2 * s_(W)]), "third law"),
+    (_Q(-c2 * W - tau_C2 * s_(p2)), "not φ̇2"),
     (_Q(coulomb=sp.sign), "smoothed law"),
-    (sp.Matrix([-d1 * th1.diff(t), -d2 * th2.diff(t)]), "does not know"),
+    (sp.Matrix([-c1 * th1.diff(t), -c2 * th2.diff(t)]), "does not know"),
 ])
 def test_absolute_angle_friction_diagnoses_slips(answer, fragment):
     fb = ex.absolute_angle_friction.check(answer)

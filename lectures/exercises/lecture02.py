@@ -12,7 +12,7 @@ ask for variants it does not work out:
 * 2.4 ``incline_free_response``: the free response x(t) of the damped block on the slope,
   for given x0, v0, x measured from the relaxed spring (a function);
 * 2.5 ``shaken_wall_amplitude``: the steady-state amplitude of the damped cart whose spring
-  is tied to a wall shaken as Y cos(w t) (a formula).
+  is tied to a wall shaken as Y cos(ω t) (a formula; ω is the symbol `omega`, `w` in code).
 """
 
 import numpy as np
@@ -24,7 +24,8 @@ from robodyn.checking import Formula, Function, Number
 t = rd.t
 x = rd.dynamicsymbols("x")
 xd, xdd = x.diff(t), x.diff(t, 2)
-m, k, c, g, k1, k2, w, Y = sp.symbols("m k c g k1 k2 w Y", positive=True)
+m, k, c, g, k1, k2, Y = sp.symbols("m k c g k1 k2 Y", positive=True)
+w = sp.Symbol("omega", positive=True)      # the driving frequency ω
 beta = sp.Symbol("beta", positive=True)
 
 ALL_SYMBOLS = [m, k, c, g, k1, k2, w, Y, beta, x]
@@ -178,9 +179,9 @@ def _shaken_mistakes():
         "to the fixed floor, so only the spring passes the wall's motion on.":
             Y * sp.sqrt(k**2 + (c * w) ** 2) / root,
         "that is the motion of the wall itself: the cart follows it only when the shaking is "
-        "slow (w → 0).":
+        "slow (ω → 0).":
             Y,
-        "the amplitude of A cos wt + B sin wt is √(A² + B²): the square root is missing.":
+        "the amplitude of A cos ωt + B sin ωt is √(A² + B²): the square root is missing.":
             k * Y / root**2,
     }
 
@@ -257,11 +258,11 @@ EXERCISES = [
         mistakes=_shaken_mistakes,
         symbols=_SHAKEN_SYMBOLS,
         others=_others(*_SHAKEN_SYMBOLS),
-        hint="The spring's length changes by x − Y cos(w t), so the wall's motion enters V. "
+        hint="The spring's length changes by x − Y cos(ω t), so the wall's motion enters V. "
              "Write the equation of motion, move everything that does not depend on x to the "
              "right: it is a harmonic force. Which amplitude does it have?",
-        solution="V = ½ k (x − Y cos wt)², Q = −c ẋ, so m ẍ + c ẋ + k x = k Y cos wt: the cart "
+        solution="V = ½ k (x − Y cos ωt)², Q = −c ẋ, so m ẍ + c ẋ + k x = k Y cos ωt: the cart "
                  "of section 7 driven by F0 = k Y. Its steady-state amplitude is "
-                 "X = k Y / √((k − m w²)² + (c w)²).",
+                 "X = k Y / √((k − m ω²)² + (c ω)²).",
     ),
 ]

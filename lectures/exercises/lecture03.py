@@ -27,9 +27,9 @@ from robodyn.checking import Choice, Formula, Number
 t = rd.t
 th = rd.dynamicsymbols("theta")
 r = rd.dynamicsymbols("r")
-m, g, R, ell, d, k, l_0 = sp.symbols("m g R ell d k l_0", positive=True)
+m, g, R, l, d, k, l_0 = sp.symbols("m g R l d k l_0", positive=True)
 
-ALL_SYMBOLS = [m, g, R, ell, d, k, l_0, th, r]
+ALL_SYMBOLS = [m, g, R, l, d, k, l_0, th, r]
 
 
 def _others(*own):
@@ -74,7 +74,7 @@ def _hoop_mistakes():
 
 # -- 3.2: the rod pivoted off its end ------------------------------------------------------------
 
-_ROD = [m, g, ell, d]
+_ROD = [m, g, l, d]
 
 
 def _omega(inertia_per_mass, arm):
@@ -82,24 +82,24 @@ def _omega(inertia_per_mass, arm):
 
 
 def _rod_expected():
-    return _omega(ell**2 / 12 + d**2, d)
+    return _omega(l**2 / 12 + d**2, d)
 
 
 def _rod_mistakes():
     return {
         "that is a point mass at the distance d: the rod's own inertia about its centre, "
-        "spread along its length ℓ, is missing, and it slows the swing.":
+        "spread along its length l, is missing, and it slows the swing.":
             sp.sqrt(g / d),
         "the inertia about the centre of mass alone: the rod turns about the pivot, a distance "
         "d from its centre, so the parallel-axis term belongs in the inertia too.":
-            sp.sqrt(12 * g * d / ell**2),
-        "⅓ m ℓ² is the inertia about the END of the rod; the parallel-axis theorem starts from "
+            sp.sqrt(12 * g * d / l**2),
+        "⅓ m l² is the inertia about the END of the rod; the parallel-axis theorem starts from "
         "the inertia about the centre of mass, which is four times smaller.":
-            _omega(ell**2 / 3 + d**2, d),
-        "that is the frequency f = ω/(2π) in hertz (swings per second); the exercise asks "
-        "for the angular frequency ω in rad/s.":
+            _omega(l**2 / 3 + d**2, d),
+        "that is the frequency f = ω_n/(2π) in hertz (swings per second); the exercise asks "
+        "for the natural (angular) frequency ω_n in rad/s.":
             _rod_expected() / (2 * sp.pi),
-        "that is ω², not ω: take the square root.":
+        "that is ω_n², not ω_n: take the square root.":
             _rod_expected()**2,
     }
 
@@ -142,7 +142,7 @@ def _composite(rod_inertia=None, disk_own=None, disk_at=None, modulus=False, sma
 def _composite_mistakes():
     c = COMPOSITE
     return {
-        "that is the small-angle period 2π/ω. Released from 60° the pendulum swings well "
+        "that is the small-angle period 2π/ω_n. Released from 60° the pendulum swings well "
         "beyond the small-angle range, and its period is longer: section 4's exact period "
         "holds for any pendulum whose equation has the form J θ̈ + (weight × lever arm) sin θ "
         "= 0.":
@@ -237,14 +237,14 @@ EXERCISES = [
         mistakes=_rod_mistakes,
         symbols=_ROD,
         others=_others(*_ROD),
-        ranges={"ell": (1.0, 2.0), "d": (0.05, 0.5)},
-        hint="ω² is the stiffness of the gravity torque at the bottom divided by the inertia "
+        ranges={"l": (1.0, 2.0), "d": (0.05, 0.5)},
+        hint="ω_n² is the stiffness of the gravity torque at the bottom divided by the inertia "
              "about the pivot. Start from the rod's inertia about its centre and move it to "
              "the pivot; the weight acts at the centre.",
-        solution="About its centre the rod has I = m ℓ²/12; the pivot is d away, so it sees "
-                 "m (ℓ²/12 + d²). Gravity's torque is m g d sin θ ≈ m g d θ. Hence "
-                 "ω = √(g d / (ℓ²/12 + d²)) = √(12 g d / (ℓ² + 12 d²)); the mass cancels. For "
-                 "d = ℓ/2 this is the page's √(3g/(2ℓ)); the swing is fastest for d = ℓ/√12.",
+        solution="About its centre the rod has I = m l²/12; the pivot is d away, so it sees "
+                 "m (l²/12 + d²). Gravity's torque is m g d sin θ ≈ m g d θ. Hence "
+                 "ω_n = √(g d / (l²/12 + d²)) = √(12 g d / (l² + 12 d²)); the mass cancels. For "
+                 "d = l/2 this is the page's √(3 g/(2 l)); the swing is fastest for d = l/√12.",
     ),
     Number(
         name="composite_period",
@@ -290,10 +290,10 @@ EXERCISES = [
              "undamped model (sections 4 and 6).",
         solution="1 shorter: the disk has J = (3/2) m R² instead of 2 m R², the same m g R. "
                  "2 unchanged: m cancels from J/(m g l). 3 longer: g is six times smaller. "
-                 "4 shorter: J/(M g d) = (ℓ²/12 + d²)/(g d) is 2ℓ/(3g) at d = ℓ/2 but "
-                 "7ℓ/(12g) at d = ℓ/4. 5 shorter: a point mass at ℓ/2 alone would swing like a "
-                 "pendulum of length ℓ/2, faster than the rod (2ℓ/3); the pair lies between. "
+                 "4 shorter: J/(M g d) = (l²/12 + d²)/(g d) is 2 l/(3 g) at d = l/2 but "
+                 "7 l/(12 g) at d = l/4. 5 shorter: a point mass at l/2 alone would swing like a "
+                 "pendulum of length l/2, faster than the rod (2 l/3); the pair lies between. "
                  "6 longer: the period grows with the amplitude (about 3 % at 40°). "
-                 "7 longer: ω_d = √(ω² − σ²) < ω.",
+                 "7 longer: ω_d = √(ω_n² − σ²) < ω_n.",
     ),
 ]

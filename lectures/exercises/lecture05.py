@@ -207,7 +207,7 @@ EXERCISES = [
         symbols=_LAM,
         others=[F, alpha],
         ranges={"a": (0.3, 2.0)},
-        hint="Use the closed form of λ with M = m·1, G = (0, m g), τ = 0 and Ψ from 5.1 (or "
+        hint="Use the closed form of λ with M = m·1, G = (0, m g), τ = Q = 0 and Ψ from 5.1 (or "
              "eliminate the accelerations by hand as on the page): you need Ψ M⁻¹ Ψᵀ and "
              "Ψ̇ q̇. Replace y and ẏ with y = a x² and ẏ = 2 a x ẋ at the end.",
         solution="Ψ = (−2 a x, 1), Ψ M⁻¹ Ψᵀ = (1 + 4 a² x²)/m, Ψ M⁻¹ (−G) = −g, "
@@ -223,10 +223,10 @@ EXERCISES = [
         symbols=_INCLINE,
         others=_others(*_INCLINE),
         ranges={"alpha": (0.1, 1.3)},
-        hint="Here M = m·1, G = (0, m g), τ = (F, 0) and Ψ = (sin α, −cos α) is constant "
+        hint="Here M = m·1, G = (0, m g), τ = 0, Q = (F, 0) and Ψ = (sin α, −cos α) is constant "
              "(Ψ̇ = 0). Find λ from the closed form and then the force Ψᵀλ; check that it is "
              "normal to the plane.",
-        solution="Ψ M⁻¹ Ψᵀ = 1/m and Ψ M⁻¹ (τ − G) = (F sin α + m g cos α)/m, so "
+        solution="Ψ M⁻¹ Ψᵀ = 1/m and Ψ M⁻¹ (τ + Q − G) = (F sin α + m g cos α)/m, so "
                  "λ = −(m g cos α + F sin α) and Ψᵀλ = (m g cos α + F sin α) (−sin α, cos α)ᵀ: "
                  "the normal force N = m g cos α + F sin α along the plane's outward normal. "
                  "Rewriting η with another factor changes λ but not this force.",

@@ -25,11 +25,11 @@ from robodyn.checking import Formula, Number
 t = rd.t
 th1, th2 = rd.dynamicsymbols("theta1 theta2")
 phi1, phi2 = rd.dynamicsymbols("phi1 phi2")
-d1, d2, Fc1, Fc2, eps = sp.symbols("d1 d2 Fc1 Fc2 eps", positive=True)
+c1, c2, tau_C1, tau_C2, eps = sp.symbols("c1 c2 tau_C1 tau_C2 eps", positive=True)
 l1, l2, a, F_n = sp.symbols("l1 l2 a F_n", positive=True)
 N1, N2, J_m1, J_m2 = sp.symbols("N1 N2 J_m1 J_m2", positive=True)
 
-FRICTION = [phi1, phi2, d1, d2, Fc1, Fc2, eps]
+FRICTION = [phi1, phi2, c1, c2, tau_C1, tau_C2, eps]
 PUSH = [th1, th2, l1, a, F_n]
 GEARS = [N1, N2, J_m1, J_m2]
 
@@ -46,8 +46,8 @@ def _friction(elbow_rate=None, reaction=1, coulomb_rate=None, coulomb=smooth_sig
     p1, p2 = phi1.diff(t), phi2.diff(t)
     rel = p2 - p1 if elbow_rate is None else elbow_rate
     crel = rel if coulomb_rate is None else coulomb_rate
-    base = -d1 * p1 - Fc1 * coulomb(p1)
-    elbow = -d2 * rel - Fc2 * coulomb(crel)       # the elbow bearing's torque on link 2
+    base = -c1 * p1 - tau_C1 * coulomb(p1)
+    elbow = -c2 * rel - tau_C2 * coulomb(crel)       # the elbow bearing's torque on link 2
     return sp.Matrix([base - reaction * elbow, elbow])
 
 
@@ -73,7 +73,7 @@ def _friction_mistakes():
         "sides against each other: its direction follows the relative rate φ̇2 − φ̇1, not "
         "φ̇2.": _friction(coulomb_rate=p2),
         "that is the exact Coulomb law with sgn; the task asks for the smoothed law of "
-        "section 2.2, F_c tanh(rate/ε), with the symbol eps.": _friction(coulomb=sp.sign),
+        "section 2.2, τ_C tanh(rate/ε), with the symbol eps.": _friction(coulomb=sp.sign),
     }
 
 
@@ -90,9 +90,9 @@ def _push_expected():
 
 
 def _push_mistakes():
-    s1, c1 = sp.sin(th1), sp.cos(th1)
+    sin1, cos1 = sp.sin(th1), sp.cos(th1)
     s12, c12 = sp.sin(th1 + th2), sp.cos(th1 + th2)
-    J_a = sp.Matrix([[-l1 * s1 - a * s12, -a * s12], [l1 * c1 + a * c12, a * c12]])
+    J_a = sp.Matrix([[-l1 * sin1 - a * s12, -a * s12], [l1 * cos1 + a * c12, a * c12]])
     force = F_n * sp.Matrix([-s12, c12])
     return {
         "the post touches link 2 at the distance a from the elbow, not at the tip: the force's "
@@ -234,21 +234,23 @@ EXERCISES = [
              "bearing pushes back on link 1, and find the generalized force from the power: "
              "Q·φ̇ = Σ (bearing torque × its relative rate).",
         solution="With s(x) = tanh(x/ε): the base bearing turns at φ̇1 and puts τ_b1 = "
-                 "−d1 φ̇1 − Fc1 s(φ̇1) on link 1; the elbow bearing turns at ω = φ̇2 − φ̇1 and "
-                 "puts τ_b2 = −d2 ω − Fc2 s(ω) on link 2 and −τ_b2 on link 1. Power: "
-                 "τ_b1 φ̇1 + τ_b2 (φ̇2 − φ̇1), so Q = (τ_b1 − τ_b2, τ_b2) = (−d1 φ̇1 − "
-                 "Fc1 s(φ̇1) + d2 ω + Fc2 s(ω), −d2 ω − Fc2 s(ω)).",
+                 "−c1 φ̇1 − τ_C1 s(φ̇1) on link 1; the elbow bearing turns at u = φ̇2 − φ̇1 and "
+                 "puts τ_b2 = −c2 u − τ_C2 s(u) on link 2 and −τ_b2 on link 1. Power: "
+                 "τ_b1 φ̇1 + τ_b2 (φ̇2 − φ̇1), so Q = (τ_b1 − τ_b2, τ_b2) = (−c1 φ̇1 − "
+                 "τ_C1 s(φ̇1) + c2 u + τ_C2 s(u), −c2 u − τ_C2 s(u)).",
     ),
     Formula(
         name="forearm_push_torques",
         title="Pushing on a post with the side of link 2",
         expected=_push_expected, mistakes=_push_mistakes, symbols=PUSH,
-        hint="The contact point is p = l1 (c1, s1) + a (c12, s12) and the force on the post is "
-             "F_n n with n = (−s12, c12). By virtual work τ = J_pᵀ F with J_p = ∂p/∂q; or take "
+        hint="The contact point is p = l1 (cos θ1, sin θ1) + a (cos θ12, sin θ12), with "
+             "θ12 = θ1 + θ2, and the force on the post is F_n n with n = (−sin θ12, cos θ12). "
+             "By virtual work τ = J_pᵀ F with J_p = ∂p/∂q; or take "
              "the moment of the force about each joint. Simplify with the angle-difference "
              "formula.",
-        solution="J_p = [[−l1 s1 − a s12, −a s12], [l1 c1 + a c12, a c12]], F = F_n (−s12, "
-                 "c12): τ1 = F_n (l1 (s1 s12 + c1 c12) + a) = F_n (a + l1 cos θ2), "
+        solution="J_p = [[−l1 sin θ1 − a sin θ12, −a sin θ12], [l1 cos θ1 + a cos θ12, "
+                 "a cos θ12]], F = F_n (−sin θ12, cos θ12): τ1 = F_n (l1 (sin θ1 sin θ12 + "
+                 "cos θ1 cos θ12) + a) = F_n (a + l1 cos θ2), "
                  "τ2 = F_n a. The torques do not depend on θ1: turning the whole arm turns "
                  "the force with it.",
     ),

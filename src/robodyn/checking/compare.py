@@ -113,8 +113,12 @@ class Feedback:
         return bool(self.passed)
 
     def __str__(self):
-        mark = {"correct": "PASS", "not attempted": "NOT ATTEMPTED"}.get(self.status, "FAIL")
-        return f"[{mark}] {self.message}"
+        # the verdict once: "✔ Correct.", "✘ Not yet: ...", "… Not attempted yet: ..."
+        mark = {"correct": "✔", "not attempted": "…"}.get(self.status, "✘")
+        text = self.message
+        if not self.passed and not text.startswith(("Not yet", "Not attempted")):
+            text = f"Not yet: {text[:1].lower()}{text[1:]}"
+        return f"{mark} {text}"
 
     def _repr_pretty_(self, p, cycle):
         p.text(str(self))
