@@ -258,7 +258,7 @@ _INSPECT = r"""(() => {
   const dollar = text.match(/\$[^$\n]{0,200}?(\\[A-Za-z]+|[_^])[^$\n]{0,200}?\$/);
   if (dollar) raw.push('$...$ in "' + dollar[0].slice(0, 70) + '"');
   const images = [...document.images].map(i => ({src: i.currentSrc || i.src,
-      ok: i.complete && i.naturalWidth > 0}));
+      ok: i.complete && i.naturalWidth > 0, alt: i.getAttribute('alt') || ''}));
   const media = [...document.querySelectorAll('video[src], source[src], audio[src], '
       + 'iframe[src], embed[src], object[data]')].map(e => e.src || e.data);
   const links = [...document.querySelectorAll('a[href]')].map(a => a.href);
@@ -388,6 +388,11 @@ def check_page(browser, page: Path) -> list[str]:
     problems += [f"raw TeX left in the text: {text}" for text in dom["raw"]]
     problems += [f"image missing or broken: {img['src'][:120]}" for img in dom["images"]
                  if not img["ok"]]
+    # alt text that says what a figure shows: not empty, not the image's own file name
+    problems += [f"image without alt text: {img['src'][-60:]} (alt {img['alt'][:40]!r})"
+                 for img in dom["images"] if img["ok"] and (
+                     len(img["alt"].strip()) < 4 or img["alt"].strip().lower().endswith(
+                         (".png", ".svg", ".gif", ".jpg", ".jpeg")))]
     for src in dom["media"]:
         scheme = urlsplit(src).scheme
         if scheme == "file" and not _local_path(src)[0].exists():
@@ -458,7 +463,7 @@ def _page(tmp_path, body, name="page.html"):
     return path
 
 
-GOOD = ('<h1 id="top">Fine</h1><img src="dot.png"><a href="other.html#there">ok</a>'
+GOOD = ('<h1 id="top">Fine</h1><img src="dot.png" alt="a dot"><a href="other.html#there">ok</a>'
         '<a href="#top">up</a><a href="https://mybinder.org/v2/gh/x/y">Binder is a link</a>'
         '<pre>code may say $$ and \\(</pre>')
 
@@ -475,6 +480,8 @@ def test_checker_passes_a_good_page(browser, tmp_path):
     ("<p>the angle $\\theta_1$ in raw TeX</p>", "raw TeX left in the text: $...$"),
     ('<span class="math">\\(x^2\\)</span>', "formula not rendered"),
     ('<img src="missing.png">', "image missing"),
+    ('<img src="dot.png" alt="../_images/dot.png">', "image without alt text"),
+    ('<img src="dot.png">', "image without alt text"),
     ("<script>console.error('boom')</script>", "console error: boom"),
     ("<script>undefinedFunction()</script>", "uncaught exception"),
     ('<script src="https://cdn.example.invalid/widgets.js"></script>', "another host"),

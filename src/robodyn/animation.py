@@ -16,6 +16,7 @@ Example:
 from __future__ import annotations
 
 import re
+from html import escape
 
 import matplotlib
 import matplotlib.pyplot as plt
@@ -42,8 +43,10 @@ class Animation:
     ``to_html()`` gives the player as an HTML string.
     """
 
-    def __init__(self, figure, animation, frames, fps):
+    def __init__(self, figure, animation, frames, fps, alt=None):
         self.figure, self.animation, self.frames, self.fps = figure, animation, frames, fps
+        # what the player shows, for a reader who cannot see it (the pages' alt text)
+        self.alt = alt or f"Animation of the simulated motion, {frames} frames"
         self._html = None
 
     def to_html(self):
@@ -59,6 +62,7 @@ class Animation:
             html = _OFFLINE_STYLESHEET.sub("", html)
             for icon, text in _ICONS.items():
                 html = html.replace(f'<i class="fa {icon}"></i>', text)
+            html = html.replace('<img id="', f'<img alt="{escape(self.alt)}" id="', 1)
             self._html = html
             plt.close(self.figure)  # the player holds the frames; no stray static figure
         return self._html
@@ -123,7 +127,8 @@ def animate_frames(t, points, *, fps=20, title=None, xlim=None, ylim=None, trace
         return links, path, clock
 
     anim = FuncAnimation(fig, draw, frames=len(index), interval=1000 / fps, blit=True)
-    return Animation(fig, anim, len(index), fps)
+    return Animation(fig, anim, len(index), fps,
+                     alt=f"Animation: {title}" if title else None)
 
 
 def animate_trajectory(traj, *, fps=20, title=None, trace=True):
