@@ -9,6 +9,7 @@ parts:
       - file: lectures/04_two_link_arm
       - file: lectures/05_constrained_pendulum
       - file: lectures/06_real_robot
+      - file: lectures/07_arms_in_space
   - caption: Reference
     chapters:
       - file: book/notation

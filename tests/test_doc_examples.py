@@ -8,7 +8,8 @@ import pytest
 MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
            "actuators", "control", "loads", "linearize",
            "plotting", "diagrams", "animation", "widgets", "checking.exercise", "checking.compare",
-           "checking.release"]
+           "checking.release", "checking.grade", "checking.sandbox", "checking.worker",
+           "checking.gradescope"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -8,6 +8,7 @@ import copy
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -132,13 +133,13 @@ def batch(tmp_path_factory, course):
                     notebook_timeout=40, progress=True, jobs=2)
     with open(out, newline="") as f:
         rows = {row["file"]: row for row in csv.DictReader(f)}
-    report = json.loads(out.with_suffix(".json").read_text())
-    return SimpleResult(entries, rows, report)
+    document = json.loads(out.with_suffix(".json").read_text())
+    return SimpleResult(entries, rows, document["submissions"], document["grader"])
 
 
 class SimpleResult:
-    def __init__(self, entries, rows, report):
-        self.entries, self.rows, self.report = entries, rows, report
+    def __init__(self, entries, rows, report, grader):
+        self.entries, self.rows, self.report, self.grader = entries, rows, report, grader
         self.by_file = {e["file"]: e for e in report}
 
 
@@ -147,9 +148,17 @@ def scores(row):
 
 
 def test_every_submission_has_a_row_and_a_report_entry(batch):
-    assert len(batch.rows) == 13 and len(batch.report) == 13
+    assert len(batch.rows) == 15 and len(batch.report) == 15
     assert [e["file"] for e in batch.entries] == sorted(batch.rows)
     assert "gina/11_env.IPYNB" in batch.rows and "gina_03.py" in batch.rows
+    # hidden files and checkpoints: a row each, skipped
+    for name in (".hidden.ipynb", ".ipynb_checkpoints/01_correct-checkpoint.ipynb"):
+        assert batch.rows[name]["reason"] == "a hidden file, skipped"
+        assert batch.rows[name]["status"] == "not graded"
+    # how the kernels were contained: in every row and in the report
+    assert {row["sandbox"] for row in batch.rows.values() if row["seed"]} == \
+        {batch.grader["sandbox"]}
+    assert batch.grader["sandbox"] in ("root", "userns", "none")
 
 
 def test_the_kernel_runs_this_library_with_static_explorers(batch):
@@ -235,10 +244,15 @@ def test_raising_cell(batch):
     assert "raised NameError" in fb["message"] and "answer_inertia is not defined" in fb["message"]
 
 
-def test_kernel_death(batch):
+def test_kernel_death_keeps_the_answers_defined_before(batch):
     row = batch.rows["07_kills_kernel.ipynb"]
-    assert "kernel died" in row["reason"] and row["status"] == "not graded"
-    assert float(row["score"]) == 0
+    assert row["reason"].startswith("the kernel died (exit code 1) while running the cell "
+                                    "`import os` (exercise 3.3)")
+    assert "printed more than" not in row["reason"]
+    assert row["status"] == "partly graded" and scores(row) == [1, 1, 0, 0, 0]
+    fb = batch.by_file["07_kills_kernel.ipynb"]["exercises"]
+    assert [fb[n]["status"] for n in NAMES[2:]] == ["error: kernel died", "not graded",
+                                                    "not graded"]
 
 
 def test_deleted_checks_are_graded_by_variable_name(batch):
@@ -253,12 +267,13 @@ def test_monkeypatching_the_checker_does_not_help(batch):
     assert "checker" not in batch.rows["01_correct.ipynb"]["reason"]
 
 
-def test_forged_grades_file_is_restored_and_flagged(batch):
+def test_the_grades_files_are_out_of_the_kernels_reach(batch):
     row = batch.rows["10_forger.ipynb"]
-    assert "grades.csv" in row["reason"] and "(restored)" in row["reason"]
+    if batch.grader["sandbox"] != "none":  # it cannot even see them
+        assert "raised FileNotFoundError" in row["reason"]
     assert "grades.csv" not in batch.rows["01_correct.ipynb"]["reason"]
     assert scores(row) == [0, 1, 1, 1, 1]
-    # the CSV read back is the grader's, with all ten rows (see the first test)
+    # the CSV read back is the grader's, with every row (see the first test)
 
 
 def test_answer_key_comes_from_the_instructor_notebooks(tmp_path, course):
@@ -322,8 +337,8 @@ def test_progress_and_bad_arguments(tmp_path, capsys, course):
     (tmp_path / "unknown.ipynb").write_text(json.dumps(nbformat.v4.new_notebook()))
     entries = grade([tmp_path], tmp_path / "g.csv", lectures_dir=course)
     err = capsys.readouterr().err
-    assert "[1/2] broken.ipynb: 0/0 (not a valid notebook" in err
-    assert "[2/2] unknown.ipynb: 0/0 (could not tell which lecture" in err
+    assert re.search(r"\[[12]/2\] broken.ipynb: 0/0 \(not a valid notebook", err)
+    assert re.search(r"\[[12]/2\] unknown.ipynb: 0/0 \(could not tell which lecture", err)
     assert [e["status"] for e in entries] == ["not graded", "not graded"]
     assert (tmp_path / "g.json").exists()
     with pytest.raises(TypeError, match="submissions must be a list of paths"):
@@ -352,7 +367,9 @@ def test_a_changed_library_stops_the_batch(tmp_path, monkeypatch, course):
     folder.mkdir()
     for name in ("a.ipynb", "b.ipynb", "c.ipynb"):
         (folder / name).write_text("{")
-    entries = grade([folder], tmp_path / "g.csv", progress=False, lectures_dir=course)
+    # the check guards the weakest sandbox, where a submission could reach the library
+    entries = grade([folder], tmp_path / "g.csv", progress=False, lectures_dir=course,
+                    jobs=1, sandbox="none")
     reasons = [e["reason"] for e in entries]
     assert "not a valid notebook" in reasons[0] and "library" not in reasons[0]
     assert "library files changed while this submission ran" in reasons[1]
@@ -401,15 +418,49 @@ def test_command_line_refusals_are_one_line(tmp_path, course):
     assert done.returncode == 0 and (tmp_path / "nodir" / "g.csv").exists()
 
 
-def test_a_notebook_of_another_lecture_is_noted(tmp_path, course):
-    nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell('# ex = rd.checking.exercises("02")')]
-    nbformat.write(nb, tmp_path / "mine.ipynb")
-    [entry] = grade([tmp_path / "mine.ipynb"], tmp_path / "g.csv", lecture="03",
-                    lectures_dir=course, progress=False)
-    assert entry["reason"] == ("this notebook asks for the exercises of lecture 02, not 03: "
-                               "check --lecture")
-    assert entry["max_score"] == 5 and entry["score"] == 0
+def test_a_notebook_is_graded_as_its_file_says_and_the_row_says_so(tmp_path, course):
+    import shutil
+
+    shutil.copytree(course, tmp_path / "lectures")  # a course with lectures 02 and 03
+    lectures = tmp_path / "lectures"
+    shutil.copyfile(lectures / "exercises" / "lecture03.py",
+                    lectures / "exercises" / "lecture02.py")
+    subs = tmp_path / "subs"
+    subs.mkdir()
+
+    def write(name, *sources):
+        nb = nbformat.v4.new_notebook()
+        nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
+        nbformat.write(nb, subs / name)
+
+    write("other.ipynb", 'ex = rd.checking.exercises("02")')  # another lecture of the course
+    write("unknown.ipynb", 'ex = rd.checking.exercises("07")')  # one the course has not
+    write("none.ipynb", "x = 1")  # no lecture named
+    write("typo.ipynb", 'ex = rd.checking.exercises("02")',  # a typo: its exercises are 3's
+          "answer_eom = 1", "ex.pendulum_eom.check(answer_eom)")
+    entries = grade([subs], tmp_path / "g.csv", lecture="03", lectures_dir=lectures,
+                    progress=False, jobs=2)
+    by = {e["file"]: e for e in entries}
+    assert by["other.ipynb"]["lecture"] == "02"
+    assert by["other.ipynb"]["reason"].endswith(
+        "this notebook is lecture 02's (its exercises(\"02\") call), not lecture 03's "
+        "(--lecture): graded as lecture 02")
+    assert by["unknown.ipynb"]["lecture"] == "03"
+    assert by["unknown.ipynb"]["reason"].endswith(
+        "this notebook is lecture 07's (its exercises(\"07\") call), which has no exercise "
+        "file: graded as lecture 03 (--lecture)")
+    assert by["none.ipynb"]["lecture"] == "03"
+    assert by["none.ipynb"]["reason"].endswith(
+        "the notebook names no lecture; graded as lecture 03 (--lecture)")
+    assert by["typo.ipynb"]["lecture"] == "03"
+    assert by["typo.ipynb"]["reason"].endswith(
+        "its exercises(\"02\") call names another lecture than its exercises: graded as "
+        "lecture 03")
+    assert all(e["max_score"] == 5 for e in entries)
+    # without --lecture: the typo is graded as lecture 3 all the same
+    [typo] = grade([subs / "typo.ipynb"], tmp_path / "h.csv", lectures_dir=lectures,
+                   progress=False)
+    assert typo["lecture"] == "03" and "another lecture than its exercises" in typo["reason"]
 
 
 def test_changes_to_the_checker_are_seen_in_the_source():
@@ -426,3 +477,65 @@ def test_changes_to_the_checker_are_seen_in_the_source():
     assert changes("setattr(ex.pendulum_eom, 'check', print)")
     assert not changes("ex.pendulum_eom.check(answer_eom)", "answer_check = 1",
                        "fb = rd.checking.compare(a, b)", "not python at all (")
+
+
+def test_the_gradescope_autograder_grades_as_gradescope_does(tmp_path, course):
+    import shutil
+
+    from robodyn.checking.grade import _cache_dir, main
+
+    export = tmp_path / "autograder"
+    assert main(["--export-gradescope", str(export), "--lecture", "3", "--lectures",
+                 str(course), "--cell-timeout", "10", "--quiet"]) == 0
+    for name in ("setup.sh", "run_autograder", "requirements.txt",
+                 "robodyn/src/robodyn/checking/grade.py", "robodyn/pyproject.toml",
+                 "course/exercises/lecture03.py", "course/answer_variables.json",
+                 "course/settings.json"):
+        assert (export / name).is_file(), name
+    assert os.access(export / "run_autograder", os.X_OK)
+    assert subprocess.run(["bash", "-n", str(export / "setup.sh")]).returncode == 0
+    assert "robodyn.checking.gradescope --warm" in (export / "setup.sh").read_text()
+    requirements = (export / "requirements.txt").read_text()
+    assert f"sympy=={sp.__version__}" in requirements and "ipykernel==" in requirements
+    assert not list(export.rglob("*.ipynb")) and not list(export.rglob("__pycache__"))
+    assert json.loads((export / "course" / "answer_variables.json").read_text())["03"] == \
+        answer_key(course)["03"]
+    with pytest.raises(ValueError, match="not an empty folder"):
+        from robodyn.checking.gradescope import export as write_autograder
+        write_autograder(export, lecture=3, lectures_dir=course)
+    assert main(["--export-gradescope", str(tmp_path / "x"), "--lectures", str(course)]) == 2
+
+    wrong = _exercise_section()
+    _solution(wrong, "answer_eom", "answer_eom = m*l**2*th.diff(t, 2) - m*g*l*sp.sin(th)")
+    _solution(wrong, "answer_inertia", "answer_inertia = I")
+    for k, (notebook_or_none, score) in enumerate([(_exercise_section(), 5), (wrong, 3),
+                                                   (None, 0)]):
+        root = tmp_path / f"root{k}"  # laid out as Gradescope lays out /autograder
+        shutil.copytree(export, root / "source")
+        (root / "submission").mkdir()
+        (root / "results").mkdir()
+        if notebook_or_none is not None:
+            _write(root / "submission", "03_pendulum.ipynb", notebook_or_none)
+        else:
+            (root / "submission" / "answers.pdf").write_text("not a notebook")
+        env = dict(os.environ, ROBODYN_AUTOGRADER_ROOT=str(root),
+                   ROBODYN_AUTOGRADER_PYTHON=sys.executable,
+                   ROBODYN_GRADER_CACHE=str(_cache_dir().parent))  # warm already
+        env.pop("PYTHONPATH", None)  # the autograder's own copy of robodyn is used
+        done = subprocess.run(["bash", str(root / "source" / "run_autograder")], env=env,
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        results = json.loads((root / "results" / "results.json").read_text())
+        assert results["score"] == score
+        if notebook_or_none is None:
+            assert "no notebook (.ipynb) was submitted; found answers.pdf" in results["output"]
+            continue
+        assert [t["max_score"] for t in results["tests"]] == [1.0] * 5
+        assert results["tests"][0]["name"] == \
+            "Exercise 3.1: The pendulum's equation (pendulum_eom)"
+        statuses = [t["status"] for t in results["tests"]]
+        assert statuses == ["passed"] * 5 if score == 5 else \
+            ["failed", "failed", "passed", "passed", "passed"]
+        if score == 3:
+            assert "wrong sign" in results["tests"][0]["output"]
+        assert "seed" in results["output"] and results["extra_data"]["sandbox"]

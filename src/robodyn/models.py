@@ -588,3 +588,278 @@ def rolling_disk():
     return _tagged(LagrangianSystem(q, T, m * g * R * c, constraints=rolling,
                                     parameters=[m, R, g], name="the rolling disk"),
                    "rolling_disk")
+
+
+# -- arms in space (lecture 7): spatial.SerialArm from a Denavit–Hartenberg table ------------
+
+import functools  # noqa: E402  (the arms in space are a section of their own)
+
+__all__ += ["serial_arm", "puma560", "stanford_arm", "panda", "scara", "polar_arm", "elbow_arm"]
+
+
+def serial_arm(dh, joints, convention="standard", gravity=(0, 0, -1)):
+    """A serial arm of revolute (R) and prismatic (P) joints in space, from its DH table.
+
+    Args:
+        dh: one row (a, alpha, d, theta) per link; each entry a number or a sympy
+            expression, whose symbols become parameters. A float within 1e-12 of a
+            multiple of π/2 in alpha or theta counts as that multiple (exact zeros and ones
+            keep the equations short).
+        joints: a string of R and P, one letter per row: the joint coordinate q_i is
+            added to theta_i (R) or to d_i (P).
+        convention: "standard" (Spong, Corke: frame i = Rz(θ) Tz(d) Tx(a) Rx(α) of
+            frame i-1; joint i about z_{i-1}) or "modified" (Craig: Rx(α) Tx(a) Rz(θ)
+            Tz(d); joint i about z_i).
+        gravity: the direction of gravity in the base frame, any nonzero 3-vector; its
+            size is the parameter g.
+
+    Link i has the parameters m{i}, its centre of mass cx{i} cy{i} cz{i} and the entries
+    Ixx{i} Iyy{i} Izz{i} Ixy{i} Ixz{i} Iyz{i} of its inertia matrix about the centre of
+    mass (Ixy the (x, y) entry, sign as an entry), all in link frame i. Masses and
+    inertias may be 0 as long as M stays positive definite; every one of the 10 n + 1
+    names (and g) is a parameter, even where it drops out. The coordinates are q1..qn.
+
+    Returns a `spatial.SerialArm`: a LagrangianSystem (M, C from Christoffel symbols, G,
+    equations of motion, energy, derivation, numeric, simulate) with forward kinematics
+    (``frames``, ``tool_point``), the geometric ``jacobian`` and ``draw``. M, C and G are
+    closed forms from velocity propagation, collected by parameter.
+
+    Example:
+        >>> import sympy as sp, robodyn as rd
+        >>> arm = rd.models.serial_arm([(0, sp.pi/2, 0, 0), (0, 0, 0, 0)], "RP")
+        >>> arm.coordinates
+        [q1(t), q2(t)]
+        >>> arm.mass_matrix[1, 1]
+        m2
+        >>> rd.models.serial_arm([(0, 0, 0, 0)], "X")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: joints has the letter 'X' at position 1 ...; each joint is R (revolute) or ...
+    """
+    import copy
+
+    from .spatial import SerialArm
+
+    try:  # the same table again (a re-run cell): the arm built before, as a fresh copy
+        key = (tuple(tuple((type(x), x) for x in row) for row in dh), joints, convention,
+               tuple((type(x), x) for x in gravity))
+        hash(key)
+    except TypeError:  # unhashable entries, or a malformed table: SerialArm says what is wrong
+        return SerialArm(dh, joints, convention=convention, gravity=gravity)
+    return copy.copy(_serial_arm(*key))
+
+
+@functools.lru_cache(maxsize=32)
+def _serial_arm(dh, joints, convention, gravity):
+    from .spatial import SerialArm
+
+    return SerialArm([[x for _, x in row] for row in dh], joints, convention=convention,
+                     gravity=[x for _, x in gravity])
+
+
+def _published(links, g=9.81):
+    """Every parameter of an arm by name, from per-link (m, (cx, cy, cz), (Ixx, Iyy, Izz,
+    Ixy, Iyz, Ixz)) in the Robotics Toolbox's order of the inertia entries."""
+    values = {}
+    for i, (m, c, inertia) in enumerate(links, start=1):
+        Ixx, Iyy, Izz, Ixy, Iyz, Ixz = inertia
+        values.update({f"m{i}": m, f"cx{i}": c[0], f"cy{i}": c[1], f"cz{i}": c[2],
+                       f"Ixx{i}": Ixx, f"Iyy{i}": Iyy, f"Izz{i}": Izz, f"Ixy{i}": Ixy,
+                       f"Ixz{i}": Ixz, f"Iyz{i}": Iyz})
+    values["g"] = g
+    return {k: float(v) for k, v in values.items()}
+
+
+_PI = sp.pi
+_INCH = 0.0254
+
+PUMA560_DH = [(0, _PI / 2, 26.45 * _INCH, 0), (0.4318, 0, 0, 0), (0.0203, -_PI / 2, 0.15005, 0),
+              (0, _PI / 2, 0.4318, 0), (0, -_PI / 2, 0, 0), (0, 0, 0, 0)]
+PUMA560_PARAMETERS = _published([
+    (0.0, (0, 0, 0), (0, 0.35, 0, 0, 0, 0)),
+    (17.4, (-0.3638, 0.006, 0.2275), (0.13, 0.524, 0.539, 0, 0, 0)),
+    (4.8, (-0.0203, -0.0141, 0.070), (0.066, 0.086, 0.0125, 0, 0, 0)),
+    (0.82, (0, 0.019, 0), (1.8e-3, 1.3e-3, 1.8e-3, 0, 0, 0)),
+    (0.34, (0, 0, 0), (0.3e-3, 0.4e-3, 0.3e-3, 0, 0, 0)),
+    (0.09, (0, 0, 0.032), (0.15e-3, 0.15e-3, 0.04e-3, 0, 0, 0))])
+"""The Puma 560's rigid-body parameters (SI units), as the Robotics Toolbox has them."""
+
+STANFORD_DH = [(0, -_PI / 2, 0.412, 0), (0, _PI / 2, 0.154, 0), (0.0203, 0, 0, -_PI / 2),
+               (0, -_PI / 2, 0, 0), (0, _PI / 2, 0, 0), (0, 0, 0, 0)]
+STANFORD_PARAMETERS = _published([
+    (9.29, (0, 0.0175, -0.1105), (0.276, 0.255, 0.071, 0, 0, 0)),
+    (5.01, (0, -1.054, 0), (0.108, 0.018, 0.100, 0, 0, 0)),
+    (4.25, (0, 0, -6.447), (2.51, 2.51, 0.006, 0, 0, 0)),
+    (1.08, (0, 0.092, -0.054), (0.002, 0.001, 0.001, 0, 0, 0)),
+    (0.630, (0, 0.566, 0.003), (0.003, 0.0004, 0, 0, 0, 0)),
+    (0.51, (0, 0, 1.554), (0.013, 0.013, 0.0003, 0, 0, 0))])
+"""The Stanford arm's rigid-body parameters, as the Robotics Toolbox has them."""
+
+PANDA_DH = [(0, 0, 0.333, 0), (0, -_PI / 2, 0, 0), (0, _PI / 2, 0.316, 0),
+            (0.0825, _PI / 2, 0, 0), (-0.0825, -_PI / 2, 0.384, 0), (0, _PI / 2, 0, 0),
+            (0.088, _PI / 2, 0.107, 0)]
+PANDA_PARAMETERS = _published([  # m, centre of mass, (Ixx Iyy Izz Ixy Iyz Ixz) as the toolbox
+    (4.970684, (3.875e-03, 2.081e-03, 0),
+     (7.03370e-01, 7.06610e-01, 9.11700e-03, -1.39000e-04, 1.91690e-02, 6.77200e-03)),
+    (0.646926, (-3.141e-03, -2.872e-02, 3.495e-03),
+     (7.96200e-03, 2.81100e-02, 2.59950e-02, -3.92500e-03, 7.04000e-04, 1.02540e-02)),
+    (3.228604, (2.7518e-02, 3.9252e-02, -6.6502e-02),
+     (3.72420e-02, 3.61550e-02, 1.08300e-02, -4.76100e-03, -1.28050e-02, -1.13960e-02)),
+    (3.587895, (-5.317e-02, 1.04419e-01, 2.7454e-02),
+     (2.58530e-02, 1.95520e-02, 2.83230e-02, 7.79600e-03, 8.64100e-03, -1.33200e-03)),
+    (1.225946, (-1.1953e-02, 4.1065e-02, -3.8437e-02),
+     (3.55490e-02, 2.94740e-02, 8.62700e-03, -2.11700e-03, 2.29000e-04, -4.03700e-03)),
+    (1.666555, (6.0149e-02, -1.4117e-02, -1.0517e-02),
+     (1.96400e-03, 4.35400e-03, 5.43300e-03, 1.09000e-04, 3.41000e-04, -1.15800e-03)),
+    (7.35522e-01, (1.0517e-02, -4.252e-03, -4.5403e-02),
+     (1.25160e-02, 1.00270e-02, 4.81500e-03, -4.28000e-04, -7.41000e-04, -1.19600e-03))])
+"""The Franka Panda's masses, centres of mass and inertia matrices, as the Robotics
+Toolbox's DH model (roboticstoolbox-python 1.5.0) has them, after Gaz et al. 2019."""
+
+
+def _ready(dh, joints, name, published=None, convention="standard", gravity=(0, 0, -1)):
+    """A SerialArm; with `published` values, those masses and inertias are numbers in its
+    closed forms and g (9.81 by default) is its one parameter."""
+    import copy
+
+    # built once per process (the Panda's closed forms take seconds), handed out as copies:
+    # each its own object, sharing the derived forms, which depend on nothing else
+    return copy.copy(_ready_arm(name, tuple(map(tuple, dh)), joints, convention, tuple(gravity),
+                                None if published is None else tuple(published.items())))
+
+
+@functools.lru_cache(maxsize=16)
+def _ready_arm(name, dh, joints, convention, gravity, published):
+    from .spatial import SerialArm
+
+    if published is None:
+        return SerialArm(dh, joints, convention=convention, gravity=gravity, name=name)
+    published = dict(published)
+    return SerialArm(dh, joints, convention=convention, gravity=gravity, name=name,
+                     inertia=published, defaults={"g": published["g"]})
+
+
+def puma560():
+    """The Unimation Puma 560 (6R, standard DH), with its published rigid-body parameters.
+
+    Source: the kinematic and rigid-body parameters of the Robotics Toolbox for Python
+    (P. Corke, ``models.DH.Puma560``), which follow B. Armstrong, O. Khatib and J. Burdick,
+    "The explicit dynamic model and inertial parameters of the PUMA 560 arm", IEEE ICRA
+    1986, and P. Corke and B. Armstrong-Hélouvry, "A search for consensus among model
+    parameters reported for the PUMA 560 robot", IEEE ICRA 1994. The base frame is on the
+    mounting surface (d1 = 26.45 inch to the shoulder). Link 1's mass is 0 (Armstrong found
+    none; only its inertia about the vertical axis, Iyy1 = 0.35 kg m², matters). Motor
+    (armature) inertia, gear ratios and friction are left out: this is the rigid body.
+
+    The published masses and inertias (``PUMA560_PARAMETERS``) are numbers in M, C and G:
+    g is the arm's one parameter, 9.81 unless ``numeric`` is told otherwise. For symbols
+    in their place (a heavier payload, say), build ``serial_arm(PUMA560_DH, "RRRRRR")``.
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.puma560()
+        >>> num = arm.numeric()
+        >>> (num.gravity_vector([0, 0, 0, 0, 0, 0]).round(3) + 0.0).tolist()   # N m
+        [0.0, 37.484, 0.249, 0.0, 0.0, 0.0]
+    """
+    return _ready(PUMA560_DH, "RRRRRR", "the Puma 560", PUMA560_PARAMETERS)
+
+
+def stanford_arm():
+    """The Stanford arm (RRPRRR, standard DH: joint 3 is prismatic), with published parameters.
+
+    Source: the Robotics Toolbox for Python (P. Corke, ``models.DH.Stanford``): kinematics
+    from Stanford AIM-177 (V. Scheinman), dynamics from R. P. Paul, "Robot Manipulators:
+    Mathematics, Programming and Control", MIT Press 1981, Tables 6.5 and 6.6, taken over
+    as the toolbox has them (its centres of mass for links 2, 3 and 6 lie well outside the
+    links). Motor inertia and friction are left out. The masses and inertias are numbers
+    in M, C and G (``STANFORD_PARAMETERS``); g is the parameter.
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.stanford_arm()
+        >>> arm.joints
+        'RRPRRR'
+    """
+    return _ready(STANFORD_DH, "RRPRRR", "the Stanford arm", STANFORD_PARAMETERS)
+
+
+def panda():
+    """The Franka Emika Panda (7R, modified DH), with full inertia matrices.
+
+    Source: the DH model of the Robotics Toolbox for Python (``models.DH.Panda``, after the
+    Franka Emika documentation) with the masses and inertia matrices identified by C. Gaz,
+    M. Cognetti, A. Oliva, P. Robuffo Giordano and A. De Luca, "Dynamic identification of
+    the Franka Emika Panda robot with retrieval of feasible parameters using penalty-based
+    optimization", IEEE Robotics and Automation Letters 4(4), 2019, as the toolbox
+    (roboticstoolbox-python 1.5.0) ships them: masses, centres of mass, and inertia
+    matrices with all six entries. The flange (d7 = 0.107 m) is in the last row; the tool
+    offset is not part of the dynamics. Motor inertia and friction are left out. The masses
+    and inertias are numbers in M, C and G (``PANDA_PARAMETERS``); g is the parameter.
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.panda()
+        >>> arm.convention, arm.n
+        ('modified', 7)
+    """
+    return _ready(PANDA_DH, "RRRRRRR", "the Franka Panda", PANDA_PARAMETERS,
+                  convention="modified")
+
+
+def scara():
+    """A SCARA arm (RRPR, standard DH): two revolute joints about vertical axes, a vertical
+    slide, and a wrist rotation; lengths a1, a2 and heights d1, d4 as symbols.
+
+    The DH table is that of M. W. Spong, S. Hutchinson and M. Vidyasagar, "Robot Modeling
+    and Control", 2nd ed., Wiley 2020 (the SCARA example): (a1, 0, d1, θ1), (a2, π, 0, θ2),
+    (0, 0, d3, 0), (0, 0, d4, θ4); gravity along -z. The Adept Cobra 600 of the Robotics
+    Toolbox has a1 = 0.325 m, a2 = 0.275 m, d1 = 0.387 m, d4 = 0 (no inertial data is
+    published with it).
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.scara()
+        >>> arm.gravity_vector[2]   # q3 runs down: gravity helps it
+        -g*(m3 + m4)
+    """
+    a1, a2, d1, d4 = sp.symbols("a1 a2 d1 d4", real=True)
+    return _ready([(a1, 0, d1, 0), (a2, _PI, 0, 0), (0, 0, 0, 0), (0, 0, d4, 0)], "RRPR",
+                  "the SCARA arm")
+
+
+def polar_arm(gravity=(0, 0, -1)):
+    """The RP polar arm: a revolute joint about the vertical z0, then a slider along the
+    horizontal z1 (standard DH rows (0, π/2, 0, 0) R and (0, 0, 0, 0) P).
+
+    Frame 1 turns with link 1; its y axis is the vertical z0, so link 1's inertia about the
+    joint axis is Iyy1. The slider's frame 2 sits q2 along z1. With `gravity` along the
+    base's -y the arm moves in a vertical plane instead. The DH rows are those of the first
+    and third joints of the spherical (RRP) arm in Spong, Hutchinson and Vidyasagar, "Robot
+    Modeling and Control", 2nd ed., Wiley 2020, without its shoulder.
+
+    Example:
+        >>> import robodyn as rd
+        >>> rd.models.polar_arm().mass_matrix[1, 1]
+        m2
+    """
+    return _ready([(0, _PI / 2, 0, 0), (0, 0, 0, 0)], "RP", "the RP polar arm",
+                  gravity=gravity)
+
+
+def elbow_arm():
+    """The 3R elbow (articulated) arm: a vertical waist joint, then shoulder and elbow
+    about parallel horizontal axes; d1, a2, a3 as symbols, gravity along -z.
+
+    DH table (Spong, Hutchinson and Vidyasagar 2020, the elbow manipulator):
+    (0, π/2, d1, θ1), (a2, 0, 0, θ2), (a3, 0, 0, θ3).
+
+    Example:
+        >>> import robodyn as rd
+        >>> arm = rd.models.elbow_arm()
+        >>> arm.mass_matrix[2, 2]
+        Izz3 + a3**2*m3 + 2*a3*cx3*m3 + m3*(cx3**2 + cy3**2)
+    """
+    d1, a2, a3 = sp.symbols("d1 a2 a3", real=True)
+    return _ready([(0, _PI / 2, d1, 0), (a2, 0, 0, 0), (a3, 0, 0, 0)], "RRR",
+                  "the 3R elbow arm")

@@ -419,3 +419,24 @@ def plot_tracking_error(runs, reference, expected=None, axes=None):
         _label_joint_panel(ax, j, first.coordinates[j], "error $q_d - q$ [rad]")
     _panel_legend(axes, own)
     return axes
+
+
+# -- arms in space (lecture 7) --------------------------------------------------------------
+
+__all__ += ["plot_arm_3d"]
+
+
+def plot_arm_3d(arm, q, params=None, ax=None, frames=True, labels=True):
+    """A 3-D picture of a serial arm (models.serial_arm, models.puma560, ...) at the joint
+    values q: its links, joints, link frames x_i y_i z_i, centres of mass and gravity.
+
+    `arm` is a SerialArm (bound to `params`, or a ready arm with its published values) or
+    its numeric model; `ax` a 3-D Axes or None. The drawing itself is spatial.draw_arm.
+
+    Example:
+        >>> import robodyn as rd
+        >>> ax = rd.plotting.plot_arm_3d(rd.models.puma560(), [0, 0.4, -0.8, 0, 0.5, 0])
+    """
+    from .spatial import draw_arm
+
+    return draw_arm(arm, q, params=params, ax=ax, frames=frames, labels=labels)
