@@ -347,17 +347,6 @@ def _build_root(config):
     limits = config["limits"]
     _mount(None, "/", None, MS_REC | MS_PRIVATE)
     _mount("tmpfs", root, "tmpfs", MS_NOSUID | MS_NODEV, "mode=0755,size=16m")
-    for path in config["ro"]:  # the Python installation and the library, read-only
-        if os.path.islink(path) and os.path.dirname(path) == "/":
-            os.symlink(os.readlink(path), _inside(root, path))  # /bin -> usr/bin
-        elif os.path.exists(path):
-            _bind(path, _inside(root, path))
-    for path in config.get("mask", []):  # inside a folder shown: the course, the grades
-        target = _inside(root, path)
-        if os.path.isdir(target):
-            _mount("tmpfs", target, "tmpfs", MS_NOSUID | MS_NODEV | MS_RDONLY, "size=4k")
-        elif os.path.exists(target):
-            _mount("/dev/null", target, None, MS_BIND)
     # one size-limited tmpfs holds everything the kernel may write
     scratch = _inside(root, "/home")
     os.makedirs(scratch)
@@ -372,6 +361,19 @@ def _build_root(config):
     for name in ("tmp", "dev", "proc", "ipc"):
         os.makedirs(_inside(root, "/" + name), exist_ok=True)
     _mount(os.path.join(scratch, ".tmp"), _inside(root, "/tmp"), None, MS_BIND)
+    # the Python installation and the library, read-only; bound after /home and /tmp, so
+    # that a course kept under either (a CI clone in /tmp) is seen, not hidden by them
+    for path in config["ro"]:
+        if os.path.islink(path) and os.path.dirname(path) == "/":
+            os.symlink(os.readlink(path), _inside(root, path))  # /bin -> usr/bin
+        elif os.path.exists(path):
+            _bind(path, _inside(root, path))
+    for path in config.get("mask", []):  # inside a folder shown: the course, the grades
+        target = _inside(root, path)
+        if os.path.isdir(target):
+            _mount("tmpfs", target, "tmpfs", MS_NOSUID | MS_NODEV | MS_RDONLY, "size=4k")
+        elif os.path.exists(target):
+            _mount("/dev/null", target, None, MS_BIND)
     dev = _inside(root, "/dev")
     _mount("tmpfs", dev, "tmpfs", MS_NOSUID, "mode=0755,size=64k")
     for node in ("null", "zero", "full", "random", "urandom"):
