@@ -1080,7 +1080,8 @@ class SerialArm(LagrangianSystem):
         """C_kj = Σ_i Γ_kij q̇_i with Γ_kij = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j - ∂M_ij/∂q_k),
         each differentiated in the regressor form (term by term, in the normal form)."""
         alg = self._chain.alg
-        self.mass_matrix  # noqa: B018  (makes the regressor self._Y)
+        if getattr(self, "_Y", None) is None:  # M may come cached from an arm of the same
+            self._Y = self._chain.mass_regressor()  # table, without its regressor
         Y = self._Y
         if self._numbers:  # numbers for the parameters: one polynomial per entry of M
             Y = {ab: ({_SUM: self._summed_poly(entry)} if entry else {})
