@@ -5,27 +5,36 @@ Usage: python benchmarks/numeric.py [--quick]
 Prints medians over repeated runs, in one process, and the ratios the speed goals
 are stated in. Each peer is timed in turns with robodyn, so that a change in the
 machine's load falls on both alike; the robodyn column is the median of its own
-turns beside that peer.
+turns beside that peer. Times are the process's CPU time (time.process_time): on a
+shared machine the wall clock also counts the time other jobs hold the cores, and
+none of the timed calls runs threads of its own.
+
+Everything robodyn is timed through its public API, as a user calls it:
 
 - inverse dynamics over 100,000 samples (n = 2 and 6): NumericModel.inverse_dynamics
   in one batched call, beside pinocchio.rnea in a Python loop, the Robotics
   Toolbox's rne on the whole batch, and sympy.lambdify + cse of M, C, G on numpy;
   and its memory above the input and output arrays;
-- forward dynamics of one state (the ODE right-hand side), beside pinocchio.aba,
-  lambdify + cse on the math module with q̈ solved symbolically (n = 2), and
-  lambdify on numpy with numpy.linalg.solve;
+- one state (n = 2 and 6), plain lists of floats: num.forward_dynamics(q, qd, tau),
+  inverse_dynamics, mass_matrix and energy, each beside Pinocchio's call that does
+  the same (aba, rnea, crba, computeMechanicalEnergy) on numpy arrays;
 - a 10 s free swing of the textbook 2R arm (two uniform 1 kg, 1 m rods released at
-  rest, stretched out level): rd.simulate beside the same integrator (DOP853,
-  rtol 1e-10, atol 1e-12) driven by each of those right-hand sides; the energy
+  rest, stretched out level): rd.simulate(arm, q0, qd0, (0, 10), params=...) with
+  its set-up (binding the parameters, the checks, q̈ and the energy at the samples),
+  beside the same integrator (DOP853, rtol 1e-10, atol 1e-12, the same samples)
+  driven by pinocchio.aba and by sympy lambdify baselines; the one-time costs
+  (building the model, generating its code) on a line of their own; the energy
   drift, with E measured from the arm hanging at rest, and over a grid of wilder
   starts;
 - a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
-- `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time.
+- `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time
+  (these two in wall-clock time: they run in processes of their own).
 
 Pinocchio (``pip install pin``) and the Robotics Toolbox
 (``pip install roboticstoolbox-python``) are optional: where one is missing its
-rows say so. The peers are built in benchmarks/peers.py and checked against
-robodyn before they are timed. This machine is shared: compare the ratios of one run.
+rows say so. Install them beside robodyn in a venv of their own, not in the course's
+.venv. The peers are built in benchmarks/peers.py and checked against robodyn
+before they are timed. This machine is shared: compare the ratios of one run.
 """
 
 import statistics
@@ -59,17 +68,17 @@ def arm_params(n):
     return p | {"g": 9.81}
 
 
-def seconds_per_call(fn, number=1):
-    """Wall-clock seconds of one call of fn, averaged over `number` calls."""
-    start = time.perf_counter()
+def seconds_per_call(fn, number=1, clock=time.process_time):
+    """CPU seconds of one call of fn, averaged over `number` calls."""
+    start = clock()
     for _ in range(number):
         fn()
-    return (time.perf_counter() - start) / number
+    return (clock() - start) / number
 
 
-def median_time(fn, repeat=7, number=1):
-    """Median wall-clock seconds of one call of fn (each timing averages `number` calls)."""
-    return statistics.median(seconds_per_call(fn, number) for _ in range(repeat))
+def median_time(fn, repeat=7, number=1, clock=time.process_time):
+    """Median CPU seconds of one call of fn (each timing averages `number` calls)."""
+    return statistics.median(seconds_per_call(fn, number, clock) for _ in range(repeat))
 
 
 def paired_times(ours, peer, repeat=7, number=1):
@@ -171,24 +180,47 @@ def right_hand_sides(arm, p):
     return peers
 
 
-def forward_dynamics(n):
+def single_calls(n):
+    """One state through the public API, as plain lists of floats (and one row with 1-D
+    arrays), each beside the Pinocchio call that computes the same on numpy arrays."""
     p = arm_params(n)
-    arm = rd.models.planar_arm(n)
-    ours = arm.numeric(p).ode_rhs()
-    y = np.random.default_rng(1).uniform(-1, 1, 2 * n)
-    calls = 20_000 if QUICK else 100_000
-    print(f"  forward dynamics, one state, n={n}")
-    peers = right_hand_sides(arm, p)
-    if pin is None:
-        missing("  vs pinocchio.aba", "pin")
-    else:  # the bare call, as the goal states it: no state to split, no q̇ to join
+    num = rd.models.planar_arm(n).numeric(p)
+    rng = np.random.default_rng(1)
+    q, qd, x = (rng.uniform(-1, 1, n).tolist() for _ in range(3))
+    Q, V, X = (np.array(a) for a in (q, qd, x))
+    goal = "goal <= 3 µs" if n == 2 else "goal <= 10 µs"
+    ours = {"forward_dynamics(q, qd, tau)": lambda: num.forward_dynamics(q, qd, x),
+            "  the same, q, qd, tau 1-D arrays": lambda: num.forward_dynamics(Q, V, X),
+            "inverse_dynamics(q, qd, qdd)": lambda: num.inverse_dynamics(q, qd, x),
+            "mass_matrix(q)": lambda: num.mass_matrix(q),
+            "energy(q, qd)": lambda: num.energy(q, qd)}
+    theirs = dict.fromkeys(ours)
+    if pin is not None:
         model, data = pinocchio_arm(n, p)
-        q, v, tau = y[:n].copy(), y[n:].copy(), np.zeros(n)
-        peers["pinocchio.aba"] = lambda time, y: pin.aba(model, data, q, v, tau)
-    for name, rhs in peers.items():
-        goal = ("goal >= 1x" if n == 2 else "goal >= 0.33x") if name == "pinocchio.aba" else ""
-        row(f"  vs {name}", *paired_times(lambda: ours(0.0, y), lambda rhs=rhs: rhs(0.0, y),
-                                          repeat=7, number=calls), goal)
+        theirs = {"forward_dynamics(q, qd, tau)": ("aba", lambda: pin.aba(model, data, Q, V, X)),
+                  "  the same, q, qd, tau 1-D arrays": ("aba",
+                                                        lambda: pin.aba(model, data, Q, V, X)),
+                  "inverse_dynamics(q, qd, qdd)": ("rnea",
+                                                   lambda: pin.rnea(model, data, Q, V, X)),
+                  "mass_matrix(q)": ("crba", lambda: pin.crba(model, data, Q)),
+                  "energy(q, qd)": ("computeMechanicalEnergy",
+                                    lambda: pin.computeMechanicalEnergy(model, data, Q, V))}
+        for key, (name, call) in theirs.items():  # the same numbers, or no comparison
+            theirs_now, ours_now = np.asarray(call()), np.asarray(ours[key]())
+            if name == "crba":  # some versions fill the upper triangle only
+                theirs_now, ours_now = np.triu(theirs_now), np.triu(ours_now)
+            assert np.allclose(theirs_now, ours_now, rtol=1e-9, atol=1e-9), \
+                f"pinocchio.{name} differs"
+    number = 5_000 if QUICK else 20_000
+    print(f"  one state, n={n}, through NumericModel (plain lists of floats), "
+          f"beside Pinocchio")
+    for key, call in ours.items():
+        peer = theirs[key]
+        if peer is None:
+            row(f"  {key}", median_time(call, 7, number), None, goal)
+        else:
+            row(f"  {key}", *paired_times(call, peer[1], repeat=7, number=number),
+                f"{goal} (peer: pin.{peer[0]})")
 
 
 # Two uniform rods of 1 kg and 1 m, the textbook 2R arm: its free swing from rest,
@@ -208,16 +240,26 @@ def energy_drift(num, q, qd):
 
 
 def free_swing():
+    """rd.simulate as a user calls it, on the LagrangianSystem with the parameters as a dict:
+    each call binds them (sys.numeric(params)), checks the start, integrates and computes
+    q̈ and the energy at the samples. The system's code is generated on its first call and
+    kept on it (as Pinocchio's model is built once): that one-time cost, and Pinocchio's,
+    are printed on a line of their own."""
+    clock = time.process_time
+    start = clock()
     arm = rd.models.planar_arm(2)
-    num = arm.numeric(TEXTBOOK_ARM)
+    traj = rd.simulate(arm, [0.0, 0.0], [0.0, 0.0], (0, 10), params=TEXTBOOK_ARM)
+    first = clock() - start
+    num = traj.model
     y0 = np.zeros(4)
-    traj = rd.simulate(num, y0[:2], y0[2:], (0, 10))
 
     def ours():
-        return rd.simulate(num, y0[:2], y0[2:], (0, 10))
+        return rd.simulate(arm, [0.0, 0.0], [0.0, 0.0], (0, 10), params=TEXTBOOK_ARM)
     calls = solve_ivp(num.ode_rhs(), (0, 10), y0, method="DOP853", t_eval=traj.t,
                       rtol=1e-10, atol=1e-12).nfev
-    print(f"  10 s free swing of the 2R arm, DOP853, {calls} right-hand-side calls")
+    print(f"  10 s free swing of the 2R arm, DOP853, {calls} right-hand-side calls, "
+          f"{len(traj.t)} samples")
+    print("  rd.simulate(arm, q0, qd0, (0, 10), params=...), set-up included, beside solve_ivp")
     if pin is None:
         missing("  vs pinocchio.aba", "pin")
     drifts = {}
@@ -229,6 +271,14 @@ def free_swing():
         drifts[name] = energy_drift(num, sol.y[:2].T, sol.y[2:].T)
         row(f"  vs {name}", *paired_times(ours, theirs, repeat=5),
             "goal >= 1x" if name == "pinocchio.aba" else "")
+    if pin is not None:
+        start = clock()
+        model, _ = pinocchio_arm(2, TEXTBOOK_ARM)
+        built = clock() - start
+        print(f"  {'  once: model + its code, and a first simulate':<46} {fmt(first):>10} "
+              f"{fmt(built):>10}       -  (peer: building the Pinocchio model alone)")
+    else:
+        print(f"  {'  once: model + its code, and a first simulate':<46} {fmt(first):>10}")
     peer = drifts.get("pinocchio.aba")
     print(f"  {'  relative energy drift, E from rest':<46} "
           f"{energy_drift(num, traj.q, traj.qd):>10.2e}"
@@ -318,7 +368,7 @@ if __name__ == "__main__":
     for n in (2, 6):
         inverse_dynamics(n)
     for n in (2, 6):
-        forward_dynamics(n)
+        single_calls(n)
     free_swing()
     widget_update()
     import_time()

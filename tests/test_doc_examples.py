@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 MODULES = ["lagrange", "constraints", "models", "numeric", "newton_euler", "simulate", "trajectory",
-           "actuators", "control", "loads", "linearize",
+           "actuators", "control", "loads", "linearize", "_evaluation",
            "plotting", "diagrams", "animation", "widgets", "checking.exercise", "checking.compare",
            "checking.release", "checking.grade", "checking.sandbox", "checking.worker",
            "checking.gradescope"]

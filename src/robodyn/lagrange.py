@@ -21,14 +21,13 @@ Example:
 
 from __future__ import annotations
 
-import cmath
-import math
 import random
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from . import constraints as _constraints
+from ._evaluation import Unsupported, evaluate
 from ._validate import check_expression
 from .constraints import ConstraintSet
 
@@ -36,18 +35,23 @@ t = sp.Symbol("t")  # the time symbol, the same as sympy.physics.mechanics.dynam
 
 
 def dynamicsymbols(names, level=0, **assumptions):
-    """Functions of time t, as sympy.physics.mechanics.dynamicsymbols makes them.
+    """Functions of time t, as sympy.physics.mechanics.dynamicsymbols makes them (the
+    same objects: undefined functions applied to t, differentiated `level` times).
 
-    sympy.physics.vector takes a third of a second to import, so it is loaded on
-    the first call rather than with robodyn.
+    Made here rather than by sympy.physics.vector, which takes a third of a second to
+    import: a student's first model should not wait for it.
 
     Example:
         >>> dynamicsymbols('q1 q2')
         [q1(t), q2(t)]
+        >>> from sympy.physics.vector import dynamicsymbols as theirs
+        >>> dynamicsymbols('x', 1) == theirs('x', 1)
+        True
     """
-    from sympy.physics.vector import dynamicsymbols as make
-
-    return make(names, level, **assumptions)
+    functions = sp.symbols(names, cls=sp.Function, **assumptions)
+    if isinstance(functions, sp.core.function.UndefinedFunction):
+        return functions(t).diff(t, level) if level else functions(t)
+    return [f(t).diff(t, level) if level else f(t) for f in functions]
 
 __all__ = ["LagrangianSystem", "dynamicsymbols", "t"]
 
@@ -73,12 +77,6 @@ def _collect_trig(expr):
     return sp.collect(expr, trig, func=sp.factor_terms) if trig else sp.factor_terms(expr)
 
 
-# analytic functions only: the complex-step derivatives below need them
-_CMATH = {sp.sin: cmath.sin, sp.cos: cmath.cos, sp.tan: cmath.tan, sp.exp: cmath.exp,
-          sp.log: cmath.log, sp.sinh: cmath.sinh, sp.cosh: cmath.cosh, sp.tanh: cmath.tanh,
-          sp.asin: cmath.asin, sp.acos: cmath.acos, sp.atan: cmath.atan}
-
-
 def _uses_of_time(expr, coordinates):
     """The undefined functions of t in expr other than the coordinates (u(t); V(x(t))
     is a function of a coordinate and allowed), and whether t appears outside them.
@@ -98,37 +96,6 @@ def _uses_of_time(expr, coordinates):
         else:
             stack.extend(node.args)
     return others, timed
-
-
-class _Unsupported(Exception):
-    """An expression `_evaluate` cannot evaluate (a non-analytic or unknown function)."""
-
-
-def _evaluate(expr, point, memo):
-    """expr at point (expression -> complex) by walking its tree once; a hundred times
-    faster than xreplace or lambdify on planar_arm(6)'s energies."""
-    if expr in point:
-        return point[expr]
-    if expr in memo:
-        return memo[expr]
-    if expr.is_Number or expr.is_NumberSymbol:
-        value = complex(expr)
-    elif expr.is_Pow and expr.exp.is_Integer:  # exact repeated products for the complex step
-        value = _evaluate(expr.base, point, memo) ** int(expr.exp)
-    else:
-        args = [_evaluate(a, point, memo) for a in expr.args]
-        if expr.is_Add:
-            value = sum(args)
-        elif expr.is_Mul:
-            value = math.prod(args)
-        elif expr.is_Pow:
-            value = args[0] ** args[1]
-        elif type(expr) in _CMATH:
-            value = _CMATH[type(expr)](*args)
-        else:
-            raise _Unsupported(expr)
-    memo[expr] = value
-    return value
 
 
 class LagrangianSystem:
@@ -373,7 +340,7 @@ class LagrangianSystem:
 
         def value(expr, qs, vs):
             point = {**params, t: 0.0, **dict(zip(v, vs)), **dict(zip(q, qs))}
-            return _evaluate(expr, point, {})
+            return evaluate(expr, point, {})
 
         def energy(qs, vs):
             return value(self.kinetic, qs, vs)
@@ -419,7 +386,7 @@ class LagrangianSystem:
                 G = self._cache["G"]
                 checks += [(f"gravity_vector[{i}]", f"∂V/∂q{i}", value(G[i], q0, v0),
                             value(self.potential, step(i), v0).imag / 1e-30) for i in range(n)]
-        except (_Unsupported, ZeroDivisionError, ValueError, OverflowError) as error:
+        except (Unsupported, ZeroDivisionError, ValueError, OverflowError) as error:
             if isinstance(error, ValueError) and str(error).startswith("kinetic"):
                 raise
             return  # a function we cannot evaluate, or a pole: nothing to conclude

@@ -396,7 +396,10 @@ def _arm_mass_matrix(th, m, l, r, inertia):
 
     where μ_jk = [j ≥ a] + [j ≥ b] counts the ways the pair (j, k) enters from the
     centre-of-mass Jacobians. Returns M, {(j, k): h_jk} and {(a, b): {(j, k): μ_jk}}.
-    Small entries are written per link mass instead, m_i (...), when that is shorter.
+    Small entries are written per link mass instead, m_i (...), when that is shorter; for
+    three and four links, also nested (`_nested`) when that is shorter still: M of the 3R
+    arm then has 152 operations, against 163 for both the plain forms and sympy's
+    simplify of KanesMethod's M.
     """
     n = len(th)
     tail = _tail_masses(m)
@@ -412,8 +415,41 @@ def _arm_mass_matrix(th, m, l, r, inertia):
                             *(v * h[key] * sp.cos(_angle(th, key)) for key, v in mu.items()))
             by_mass = sp.Add(*(inertia[i] + m[i] * _link_share(th, l, r, a, b, i)
                                for i in range(b, n)))
-            M[a, b] = M[b, a] = min((by_cos, by_mass), key=sp.count_ops)
+            forms = (by_cos, by_mass, _nested(by_cos)) if 3 <= n <= 4 else (by_cos, by_mass)
+            M[a, b] = M[b, a] = min(forms, key=sp.count_ops)
     return M, h, multiplicity
+
+
+def _nested(expr):
+    """expr, a polynomial in the parameters and cosines, as a nested sum: the common
+    integer factor and then the symbol (or cosine) that divides the most terms are taken
+    out, recursively (a greedy multivariate Horner scheme; no simplify, a few milliseconds
+    an entry). The sums of angles inside the cosines stay whole."""
+    expr = sp.expand(expr)
+    gens = sorted(expr.free_symbols, key=lambda s: s.name) + \
+        sorted(expr.atoms(sp.cos), key=sp.default_sort_key)
+    terms = dict(sp.Poly(expr, *gens).terms())
+    if not all(c.is_Integer for c in terms.values()):
+        return expr  # (the planar arm's coefficients are 1 and 2)
+    terms = {e: int(c) for e, c in terms.items()}
+
+    def nest(terms):
+        if len(terms) == 1:
+            (e, c), = terms.items()
+            return c * sp.Mul(*(g ** k for g, k in zip(gens, e, strict=True) if k))
+        common = sp.igcd(*terms.values())
+        if common > 1:
+            return common * nest({e: c // common for e, c in terms.items()})
+        counts = [sum(1 for e in terms if e[i]) for i in range(len(gens))]
+        best = max(range(len(gens)), key=counts.__getitem__)
+        if counts[best] < 2:
+            return sp.Add(*(nest({e: c}) for e, c in terms.items()))
+        inside = {tuple(k - (j == best) for j, k in enumerate(e)): c
+                  for e, c in terms.items() if e[best]}
+        outside = {e: c for e, c in terms.items() if not e[best]}
+        return gens[best] * nest(inside) + (nest(outside) if outside else 0)
+
+    return nest(terms)
 
 
 def _link_share(th, l, r, a, b, i):

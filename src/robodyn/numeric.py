@@ -12,7 +12,11 @@ its Newton–Euler recursion) the cheaper form is evaluated, and in numpy code
 each sine and cosine comes from one tangent of the half angle.
 The ODE right-hand side is a generated plain-Python function (the `math`
 module, q̈ solved in closed form or by an unrolled Cholesky factorization),
-the fastest way to evaluate a single state from Python.
+the fastest way to evaluate a single state from Python. `forward_dynamics`,
+`inverse_dynamics`, `mass_matrix` and `energy` called with one state of plain
+floats (lists, tuples or 1-D arrays) run such generated code too, which checks the
+state as it reads it; anything else (a batch, a bad value) takes the numpy path,
+whose checks say what is wrong, so that one state costs microseconds.
 
 Example:
     >>> import robodyn as rd
@@ -29,8 +33,9 @@ import math
 import numpy as np
 import sympy as sp
 
+from ._evaluation import Unsupported, evaluate
 from ._validate import check_array, check_real, check_state
-from .lagrange import _evaluate, _Unsupported, t
+from .lagrange import t
 
 __all__ = ["NumericModel", "NumericConstraints", "bind_parameters"]
 
@@ -124,7 +129,7 @@ class _Compiled:
         v = sp.symbols(f"v0:{n}", real=True)
         a = sp.symbols(f"a0:{n}", real=True)
         time = sp.Symbol("time", real=True)
-        p = sp.symbols(f"p0:{len(system.parameters)}", real=True)
+        p = self._params = sp.symbols(f"p0:{len(system.parameters)}", real=True)
         plain_of = {**dict(zip(system.velocities, v, strict=True)),
                     **dict(zip(system.accelerations, a, strict=True))}
         coords = dict(zip(system.coordinates, q, strict=True))
@@ -163,16 +168,54 @@ class _Compiled:
             _check_same_torques(system.name, taus[1], tau, [*q, *v, *a, *p, time])
             hs.append([r.xreplace(dict.fromkeys(a, 0)) + e - f
                        for r, e, f in zip(R, H, Q, strict=True)])
+        # M as given and expanded: expanded, each term is (parameters) x (a cosine), all
+        # folded into one number; the given form may share more. The energy likewise: T
+        # without t is ½ q̇ᵀ M q̇ exactly (LagrangianSystem checks that T is that quadratic
+        # form), which may be cheaper than T as written
+        upper = [(i, j) for i in range(n) for j in range(i, n)]
+        Ms, energies = [M, [sp.expand(e) for e in M]], [E]
+        if time not in E[0].free_symbols:
+            V = plain(system.potential)
+            for form in Ms:
+                T = sum(((form[i * n + j] if i == j else 2 * form[i * n + j]) * v[i] * v[j]
+                         for i, j in upper), sp.S.Zero) / 2
+                energies.append([T + V])
         # M and G take the time too: with energies that hold t they change with it
         qv, qvt = [*q, time], [*q, *v, time]
-        self.batch = {"M": _Batch(qv, M, p), "C": _Batch(qvt, C, p), "G": _Batch(qv, G, p),
-                      "Q": _Batch(qvt, Q, p), "h": _cheapest(qvt, hs, p),
-                      "E": _Batch(qvt, E, p),
-                      # the whole inverse dynamics as one expression list: no (N, n, n) M
-                      "tau": _cheapest([*q, *v, *a, time], taus, p)}
-        # the right-hand side takes the form of h that is cheaper in the batch code too
+        self.batch = _Batches(
+            M=_cheapest(qv, Ms, p), C=_Batch(qvt, C, p), G=_Batch(qv, G, p),
+            Q=_Batch(qvt, Q, p), h=_cheapest(qvt, hs, p), E=_cheapest(qvt, energies, p),
+            # the whole inverse dynamics as one expression list: no (N, n, n) M
+            tau=_cheapest([*q, *v, *a, time], taus, p))
+        # the right-hand side takes the form of h that is cheaper in the batch code too;
+        # its source also defines accelerations(time, q, v, tau), forward_dynamics' fast path
         self.rhs_source = _rhs_source(n, M, hs[self.batch["h"].chosen], q, v, time, p)
         self.rhs_code = compile(self.rhs_source, f"<right-hand side of {system.name}>", "exec")
+        # one state of plain floats: plain-Python functions, generated on first use from
+        # the same equivalent forms (plain Python has its own costs: each form is weighed)
+        self._single_specs = {
+            "M": ([("q", q)], Ms),
+            # the form of the inverse dynamics the batch code found cheaper (the closed
+            # forms of a long arm are too long to take out their common parts for nothing)
+            "tau": ([("q", q), ("v", v), ("a", a)], lambda: [taus[self.batch["tau"].chosen]]),
+            "E": ([("q", q), ("v", v)], energies)}
+        self._single_codes = {}
+        self._name = system.name
+
+    def single_code(self, name):
+        """The compiled source of the one-state function `name` ("M", "tau" or "E"), made on
+        first use; None where the expressions hold a function plain Python cannot print."""
+        if name not in self._single_codes:
+            inputs, variants = self._single_specs[name]
+            if callable(variants):
+                variants = variants()
+            try:
+                source = _single_source(name, inputs, variants, self._params)
+                code = compile(source, f"<{name} of {self._name}, one state>", "exec")
+            except Exception:  # noqa: BLE001 - the general (numpy) path evaluates it instead
+                source = code = None
+            self._single_codes[name] = code
+        return self._single_codes[name]
 
 
 class _Batch:
@@ -185,39 +228,75 @@ class _Batch:
     """
 
     def __init__(self, args, exprs, params):
-        hoisted, constants = _hoist_constants(exprs, set(params))
-        self._arguments = [*args, *(sp.Symbol(k, real=True) for k in constants)]
-        self._params, self._hoisted = list(params), hoisted
-        self._constant_exprs = list(constants.values())
-        self._program = _trig_cse(hoisted)
+        self._args, self._exprs, self._params = list(args), list(exprs), list(params)
+
+    @functools.cached_property
+    def _program(self):
+        """The hoisted expressions, their constants and their program: made on first use
+        (a NumericModel needs only some of its functions)."""
+        hoisted, constants = _hoist_constants(self._exprs, set(self._params))
+        self._arguments = [*self._args, *(sp.Symbol(k, real=True) for k in constants)]
+        self._hoisted, self._constant_exprs = hoisted, list(constants.values())
+        return _trig_cse(hoisted)
+
+    @functools.cached_property
+    def cost(self):
+        """Operations per sample (sympy's count), to choose between equivalent forms."""
         program, reduced = self._program
-        #: operations per sample (sympy's count), to choose between equivalent forms
-        self.cost = sp.count_ops([e for _, e in program] + list(reduced))
+        return sp.count_ops([e for _, e in program] + list(reduced))
 
     @functools.cached_property
     def function(self):
+        program = self._program
         return sp.lambdify(self._arguments, self._hoisted, modules="numpy",
-                           cse=lambda _: self._program)
+                           cse=lambda _: program)
 
     @functools.cached_property
     def constants(self):
+        _ = self._program  # the constants are found with it
         return sp.lambdify(self._params, self._constant_exprs, modules="math")
 
     @functools.cached_property
     def scalar(self):
         """The same function for one state of plain floats (the `math` module): a
         controller calls it at every step of the integrator."""
+        _ = self._program
         return sp.lambdify(self._arguments, self._hoisted, modules="math", cse=True)
 
 
+class _Choice:
+    """Equivalent expression lists, of which the cheapest becomes the _Batch: chosen on
+    first use (each variant's program made and counted then), see _Batches."""
+
+    def __init__(self, args, variants, params):
+        self.args, self.variants, self.params = args, variants, params
+
+    def resolve(self):
+        batches = [_Batch(self.args, exprs, self.params) for exprs in self.variants]
+        chosen = min(range(len(batches)), key=lambda k: batches[k].cost)
+        best = batches[chosen]
+        best.costs = [b.cost for b in batches]  # of every variant, in order, for the record
+        best.chosen = chosen  # which variant it is
+        return best
+
+
+class _Batches(dict):
+    """name -> _Batch, a _Choice among equivalent forms resolved on its first look-up
+    (by __missing__: a plain dict look-up once it is there, as a controller's calls want)."""
+
+    def __init__(self, **entries):
+        super().__init__((k, v) for k, v in entries.items() if not isinstance(v, _Choice))
+        self._choices = {k: v for k, v in entries.items() if isinstance(v, _Choice)}
+
+    def __missing__(self, name):
+        value = self[name] = self._choices.pop(name).resolve()  # KeyError for no such name
+        return value
+
+
 def _cheapest(args, variants, params):
-    """The _Batch of whichever of the equivalent expression lists costs least."""
-    batches = [_Batch(args, exprs, params) for exprs in variants]
-    chosen = min(range(len(batches)), key=lambda k: batches[k].cost)
-    best = batches[chosen]
-    best.costs = [b.cost for b in batches]  # of every variant, in order, for the record
-    best.chosen = chosen  # which variant it is
-    return best
+    """The _Batch of whichever of the equivalent expression lists costs least (in a
+    _Batches dict: chosen on first use)."""
+    return _Choice(args, variants, params)
 
 
 def _check_same_torques(name, given, derived, symbols):
@@ -228,10 +307,10 @@ def _check_same_torques(name, given, derived, symbols):
     point = {s: complex(rng.uniform(0.5, 1.5)) for s in symbols}
     memo = {}  # the two forms share subexpressions: each is evaluated once
 
-    def value(expr):  # lagrange's tree walker; xreplace where it knows no function
+    def value(expr):  # the tree walker; xreplace where it knows no function
         try:
-            return _evaluate(expr, point, memo)
-        except _Unsupported:
+            return evaluate(expr, point, memo)
+        except Unsupported:
             return complex(expr.xreplace({s: sp.Float(v.real) for s, v in point.items()}))
     for i, (a, b) in enumerate(zip(given, derived, strict=True)):
         x, y = value(a), value(b)
@@ -292,9 +371,7 @@ def _rhs_source(n, M, h, q, v, time, p):
     M⁻¹ is applied in closed form for n ≤ 2 and by an unrolled Cholesky
     factorization (M is symmetric positive definite) above.
     """
-    from sympy.printing.pycode import PythonCodePrinter
-
-    printer = PythonCodePrinter({"fully_qualified_modules": False, "standard": "python3"})
+    printer = _printer()
     upper = [(i, j) for i in range(n) for j in range(i, n)]
     names = {s: s.name for s in (*q, *v, *p)} | {time: "time"}
     # with M expanded each of its terms is (parameters) x (a cosine), all folded into one
@@ -309,39 +386,127 @@ def _rhs_source(n, M, h, q, v, time, p):
     _, _, constants, replacements, reduced = min(variants)
     # the parameter-only parts run once, when the definition is executed (the parameters
     # bound); the function itself does only the work that depends on the state
-    body = [f"{k} = {printer.doprint(e)}" for k, e in constants.items()]
-    body += ["def rhs(time, y, tau=None):",
-             f"    {', '.join(names[s] for s in (*q, *v))}, = y.tolist()"]
-    body += [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
+    head = [f"{k} = {printer.doprint(e)}" for k, e in constants.items()]
+    evaluate = [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
     for (i, j), e in zip(upper, reduced):
-        body.append(f"    m{i}{j} = {printer.doprint(e)}")
+        evaluate.append(f"    m{i}{j} = {printer.doprint(e)}")
     for i, e in enumerate(reduced[len(upper):]):
-        body.append(f"    b{i} = -({printer.doprint(e)})")
-    body.append("    if tau is not None:")
-    body += [f"        b{i} += tau[{i}]" for i in range(n)]
+        evaluate.append(f"    b{i} = -({printer.doprint(e)})")
+    torques = [f"tau{i}" for i in range(n)]
+    # rhs takes tau from the integrator as it comes; accelerations checks it as it reads it
+    forced = ["    if tau is not None:", *(f"        b{i} += tau[{i}]" for i in range(n))]
+    forced_checked = ["    if tau is not None:", *_read_state("tau", torques, " " * 8),
+                      *_check_plain(torques, " " * 8),
+                      *(f"        b{i} += tau{i}" for i in range(n))]
+    solve = []  # q̈ from M and b = τ - h
     if n == 1:
-        body.append("    a0 = b0 / m00")
+        solve.append("    a0 = b0 / m00")
     elif n == 2:
-        body += ["    det = m00 * m11 - m01 * m01",
-                 "    a0 = (m11 * b0 - m01 * b1) / det",
-                 "    a1 = (m00 * b1 - m01 * b0) / det"]
+        solve += ["    det = m00 * m11 - m01 * m01",
+                  "    a0 = (m11 * b0 - m01 * b1) / det",
+                  "    a1 = (m00 * b1 - m01 * b0) / det"]
     else:  # M = L Lᵀ, then L z = b and Lᵀ a = z, unrolled
         def m(i, j):
             return f"m{min(i, j)}{max(i, j)}"
         for j in range(n):
             square = " - ".join([m(j, j)] + [f"L{j}{k} * L{j}{k}" for k in range(j)])
-            body.append(f"    d{j} = 1.0 / sqrt({square})")
+            solve.append(f"    d{j} = 1.0 / sqrt({square})")
             for i in range(j + 1, n):
                 rest = "".join(f" - L{i}{k} * L{j}{k}" for k in range(j))
-                body.append(f"    L{i}{j} = ({m(i, j)}{rest}) * d{j}")
+                solve.append(f"    L{i}{j} = ({m(i, j)}{rest}) * d{j}")
         for i in range(n):
             rest = "".join(f" - L{i}{k} * z{k}" for k in range(i))
-            body.append(f"    z{i} = (b{i}{rest}) * d{i}")
+            solve.append(f"    z{i} = (b{i}{rest}) * d{i}")
         for i in reversed(range(n)):
             rest = "".join(f" - L{k}{i} * a{k}" for k in range(i + 1, n))
-            body.append(f"    a{i} = (z{i}{rest}) * d{i}")
-    body.append(f"    return [{', '.join([names[s] for s in v] + [f'a{i}' for i in range(n)])}]")
-    return "\n".join(body) + "\n"
+            solve.append(f"    a{i} = (z{i}{rest}) * d{i}")
+    coordinates, rates = [names[s] for s in q], [names[s] for s in v]
+    accelerations = [f"a{i}" for i in range(n)]
+    # the same body twice: for the integrator (y an array, the rates returned too) and for
+    # forward_dynamics on one state (q, v and tau read and checked as one state of plain
+    # floats): no call between them
+    lines = head + ["def rhs(time, y, tau=None):",
+                    f"    {', '.join(coordinates + rates)}, = y.tolist()",
+                    *evaluate, *forced, *solve,
+                    f"    return [{', '.join(rates + accelerations)}]"]
+    lines += ["def accelerations(time, q, v, tau=None):",
+              *_read_state("q", coordinates), *_read_state("v", rates),
+              *_check_plain(coordinates + rates),
+              *evaluate, *forced_checked, *solve, f"    return [{', '.join(accelerations)}]"]
+    return "\n".join(lines) + "\n"
+
+
+class _NotPlain(Exception):
+    """Raised by generated one-state code given something other than one state of plain
+    floats: the caller then takes its general path, which checks the input and says what
+    is wrong."""
+
+
+def _read_state(arg, names, indent="    "):
+    """Lines of generated code that unpack `arg`, a list or tuple of floats or a 1-D array,
+    into the variables `names` (a wrong length raises ValueError as it is unpacked)."""
+    return [f"{indent}if {arg}.__class__ is not list:",
+            f"{indent}    if {arg}.__class__ is ndarray and {arg}.ndim == 1:",
+            f"{indent}        {arg} = {arg}.tolist()",
+            f"{indent}    elif {arg}.__class__ is not tuple:",
+            f"{indent}        raise NotPlain",
+            f"{indent}{', '.join(names)}, = {arg}"]
+
+
+def _check_plain(names, indent="    "):
+    """Lines of generated code that raise NotPlain unless every variable in `names` is a
+    finite float: bool, int, complex, numpy and sympy numbers go to the general path."""
+    kinds = " or ".join(f"{x}.__class__ is not float" for x in names)
+    return [f"{indent}if {kinds}:", f"{indent}    raise NotPlain",
+            f"{indent}total = {' + '.join(names)}",
+            f"{indent}if total - total != 0.0:  # a NaN or an infinity: inf - inf is NaN",
+            f"{indent}    raise NotPlain"]
+
+
+def _printer():
+    """sympy's Python printer for generated code, squares of names as products: x*x is
+    a third of the cost of x**2 in CPython."""
+    from sympy.printing.pycode import PythonCodePrinter
+
+    class Printer(PythonCodePrinter):
+        def _print_Pow(self, expr, rational=False):
+            if expr.exp == 2 and expr.base.is_Symbol:
+                name = self._print(expr.base)
+                return f"({name}*{name})"  # whole: it may be the base of a power
+            return super()._print_Pow(expr, rational)
+
+    return Printer({"fully_qualified_modules": False, "standard": "python3"})
+
+
+def _single_source(name, inputs, variants, p):
+    """Python source of ``def name(time, *inputs)`` returning the list of expressions at one
+    state of plain floats, for whichever of the equivalent expression lists `variants`
+    needs the fewest operations once common subexpressions are taken out.
+
+    `inputs` is [(argument name, its symbols)], each argument a list unpacked into its
+    symbols; the parameter-only parts are computed once, when the source is executed
+    with the parameters p0, p1, ... as globals (a NumericModel binding them).
+    """
+    printer = _printer()
+    best = None
+    for exprs in variants:
+        exprs, constants = _hoist_constants(exprs, set(p))
+        replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"))
+        cost = sp.count_ops([e for _, e in replacements] + list(reduced))
+        if best is None or cost < best[0]:
+            best = (cost, constants, replacements, reduced)
+    _, constants, replacements, reduced = best
+
+    def value(e):  # a number as a float: the answer is a float array whatever it holds
+        return repr(float(e)) if e.is_Number else printer.doprint(e)
+    lines = [f"{k} = {printer.doprint(e)}" for k, e in constants.items()]
+    lines.append(f"def {name}(time, {', '.join(arg for arg, _ in inputs)}):")
+    for arg, symbols in inputs:
+        lines += _read_state(arg, [x.name for x in symbols])
+    lines += _check_plain([x.name for _, symbols in inputs for x in symbols])
+    lines += [f"    {printer.doprint(sym)} = {printer.doprint(e)}" for sym, e in replacements]
+    lines.append(f"    return [{', '.join(value(e) for e in reduced)}]")
+    return "\n".join(lines) + "\n"
 
 
 def _hoist_constants(exprs, params):
@@ -361,24 +526,80 @@ def _hoist_constants(exprs, params):
             constants[names[e].name] = e
         return names[e]
 
+    # each distinct subexpression once: a recursion's nested form shares most of its parts
+    only_params, done = {}, {}
+
+    def pure(e):  # bottom up: each node looked at once
+        if e not in only_params:
+            only_params[e] = e.free_symbols <= params if e.is_Atom else \
+                all(pure(a) for a in e.args)
+        return only_params[e]
+
     def hoist(e):
-        if e.free_symbols <= params:
-            return constant(e)
-        if e.is_Atom:
-            return e
-        if isinstance(e, (sp.Add, sp.Mul)):
-            pure = [a for a in e.args if a.free_symbols <= params]
-            rest = [hoist(a) for a in e.args if not a.free_symbols <= params]
-            if pure:
-                rest.insert(0, constant(e.func(*pure)) if len(pure) > 1 else constant(pure[0]))
-            return e.func(*rest)
-        return e.func(*[hoist(a) for a in e.args])
+        if e in done:
+            return done[e]
+        if pure(e):
+            out = constant(e)
+        elif e.is_Atom:
+            out = e
+        elif isinstance(e, (sp.Add, sp.Mul)):
+            fixed = [a for a in e.args if pure(a)]
+            rest = [hoist(a) for a in e.args if not pure(a)]
+            if fixed:
+                rest.insert(0, constant(e.func(*fixed)) if len(fixed) > 1 else constant(fixed[0]))
+            out = e.func(*rest)
+        else:
+            out = e.func(*[hoist(a) for a in e.args])
+        done[e] = out
+        return out
 
     return [hoist(e) for e in exprs], constants
 
 
-# the functions generated code may call, by their plain names
+# the functions generated code may call, by their plain names (and what it checks with)
 _MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+_MATH_NAMES |= {"ndarray": np.ndarray, "NotPlain": _NotPlain}
+
+_BIG = 1e300  # a time t with -_BIG < t < _BIG is finite (and an int in it converts to float)
+_array = np.array  # looked up once: the one-state paths are counted in nanoseconds
+_TIMES = frozenset({float, int, np.float64})  # a time t the one-state code takes as it is
+# what generated one-state code raises where it is not given one state of plain floats, or
+# where the numbers leave a function's domain: then the general path answers
+_NOT_FAST = (_NotPlain, TypeError, ValueError, ArithmeticError)
+
+
+def _one(x, n):
+    """x as a list of n finite floats when it is one state given plainly: a list or tuple
+    of floats or ints (not bools), a 1-D array of them, or for n = 1 a number. Else None:
+    then the general path checks x and says what is wrong. (The generated one-state code
+    takes lists of floats and float arrays itself; this is its second chance, for ints.)"""
+    cls = x.__class__
+    if cls is list or cls is tuple:
+        pass
+    elif cls is np.ndarray:
+        if x.ndim != 1 or x.dtype.kind not in "fiu":
+            return None
+        x = x.tolist()  # Python floats or ints
+    elif n == 1 and (cls is float or cls is int):
+        x = [x]
+    else:
+        return None
+    if len(x) != n:
+        return None
+    ints = False
+    for value in x:
+        if value.__class__ is not float:
+            if value.__class__ is not int:
+                return None  # bool, str, None, complex, numpy or sympy numbers, ...
+            ints = True
+    if ints:
+        try:
+            x = [float(v) for v in x]
+        except OverflowError:
+            return None
+    total = sum(x)
+    return x if total - total == 0.0 else None  # NaN or inf somewhere: inf - inf is NaN
+
 
 _BLOCK = 4096  # samples per block of a batch: the temporaries stay in cache
 
@@ -411,6 +632,8 @@ class NumericModel:
         scope.update({f"p{k}": value for k, value in enumerate(self._p)})
         exec(self._code.rhs_code, scope)
         self._rhs = scope["rhs"]
+        self._accelerations = scope["accelerations"]  # the same, for one state as lists
+        self._singles = {}  # name -> the one-state function with these parameters
 
     def __repr__(self):
         values = ", ".join(f"{k}={v:g}" for k, v in self.params.items())
@@ -429,6 +652,35 @@ class NumericModel:
     def _eval_scalar(self, name, *state):
         """The same for one state given as plain floats: a list of floats back."""
         return self._code.batch[name].scalar(*state, *self._constants(name))
+
+    def _single(self, name):
+        """The one-state function `name` ("M", "tau" or "E") with this model's parameters
+        bound: plain Python on floats, made on first use; None where it cannot be made
+        (then the general path evaluates it)."""
+        if name not in self._singles:
+            code, function = self._code.single_code(name), None
+            if code is not None:
+                scope = dict(_MATH_NAMES)
+                scope.update({f"p{k}": value for k, value in enumerate(self._p)})
+                try:  # the parameter-only parts are computed here
+                    exec(code, scope)
+                    function = scope[name]
+                except (ArithmeticError, ValueError):
+                    pass
+            self._singles[name] = function
+        return self._singles[name]
+
+    def _retry(self, function, t, states):
+        """The one-state function again, with the states as lists of floats where they are
+        one state given plainly in another way (ints, say); None where they are not (or it
+        fails again): then the general path answers."""
+        listed = [x if x is None else _one(x, self.n) for x in states]
+        if any(y is None and x is not None for x, y in zip(states, listed, strict=True)):
+            return None
+        try:
+            return function(float(t), *listed)
+        except _NOT_FAST:
+            return None
 
     def _states(self, **arrays):
         """Check and broadcast states to a common (samples, n); say if it was a batch."""
@@ -469,6 +721,19 @@ class NumericModel:
             >>> rd.models.spring_mass().numeric({'m': 2, 'k': 1}).mass_matrix([0.0])
             array([[2.]])
         """
+        n = self.n
+        # one state of plain floats goes straight to generated plain-Python code, which
+        # checks it as it reads it; anything else (a batch, ints, a bad value) takes the
+        # general path below, which checks it and says what is wrong
+        if t.__class__ in _TIMES and -_BIG < t < _BIG:
+            function = self._singles.get("M") or self._single("M")
+            if function is not None:
+                try:
+                    return _array(function(t, q)).reshape(n, n)
+                except _NOT_FAST:
+                    out = self._retry(function, t, (q,))
+                    if out is not None:
+                        return _array(out).reshape(n, n)
         (q,), batch, N = self._states(q=q)
         M = self._fill(self._eval("M", *q.T, self._time(t, N)), N, (self.n, self.n))
         return M if batch else M[0]
@@ -511,6 +776,15 @@ class NumericModel:
             >>> num.inverse_dynamics([1.0], [0.0], [0.5])
             array([4.])
         """
+        if t.__class__ in _TIMES and -_BIG < t < _BIG:  # one state: as in mass_matrix
+            function = self._singles.get("tau") or self._single("tau")
+            if function is not None:
+                try:
+                    return _array(function(t, q, qd, qdd))
+                except _NOT_FAST:
+                    out = self._retry(function, t, (q, qd, qdd))
+                    if out is not None:
+                        return _array(out)
         (q, qd, qdd), batch, N = self._states(q=q, qd=qd, qdd=qdd)
         time = self._time(t, N)
         n = self.n
@@ -542,6 +816,16 @@ class NumericModel:
             >>> num.forward_dynamics([1.0], [0.0], [4.0])
             array([0.5])
         """
+        if t.__class__ in _TIMES and -_BIG < t < _BIG:  # one state: as in mass_matrix
+            # the right-hand side's own code: q̈ as the integrator sees it; a singular M
+            # (or one not positive definite, for n > 2) fails there, and the general path
+            # answers or says so
+            try:
+                return _array(self._accelerations(t, q, qd, tau))
+            except _NOT_FAST:
+                out = self._retry(self._accelerations, t, (q, qd, tau))
+                if out is not None:
+                    return _array(out)
         if tau is None:
             tau = np.zeros(self.n)
         (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
@@ -567,6 +851,15 @@ class NumericModel:
             >>> rd.models.spring_mass().numeric({'m': 1.0, 'k': 2.0}).energy([1.0], [0.0])
             1.0
         """
+        if t.__class__ in _TIMES and -_BIG < t < _BIG:  # one state: as in mass_matrix
+            function = self._singles.get("E") or self._single("E")
+            if function is not None:
+                try:
+                    return function(t, q, qd)[0]
+                except _NOT_FAST:
+                    out = self._retry(function, t, (q, qd))
+                    if out is not None:
+                        return out[0]
         (q, qd), batch, N = self._states(q=q, qd=qd)
         E = self._fill(self._eval("E", *q.T, *qd.T, self._time(t, N)), N, (1,))[:, 0]
         return E if batch else float(E[0])
