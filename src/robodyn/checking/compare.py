@@ -398,7 +398,7 @@ class _Points:
 
     def draw(self, s, rng=None):
         rng = rng or self.rng
-        span = getattr(self, "ranges", {}).get(s.name)
+        span = self.ranges.get(s.name)
         if span:
             values = [rng.uniform(*span) for _ in range(self.n)]
         elif not self._signed(s):
@@ -933,12 +933,15 @@ class FormulaKey:
             raise _Misconfigured(problem)
         exp_symbols, exp_funcs = _unknowns(exp)
         wrong = {}
+        self.dropped = []  # listed mistakes that could never be recognised (another shape)
         for hint, expr in (mistakes or {}).items():
             w, problem = _as_sympy(expr, "a listed mistake")
             if problem is None and _shape(w) == () and _shape(exp) == (1, 1):
                 w = sp.Matrix([[w]])
             if problem is None and _shape(w) == _shape(exp):
                 wrong[hint] = w
+            else:
+                self.dropped.append(hint)
         own_symbols, own_funcs = _split_known(symbols)
         other_symbols, other_funcs = _split_known(others)
         known = own_symbols | other_symbols
@@ -1055,6 +1058,7 @@ class FormulaKey:
             if moving:
                 points.coordinates.add(leaf)
         points.rng = random.Random(self.seed + 3)
+        points.ranges = {}  # the points are given: no draw of a leaf of the key is made
         self.points = points
         self.listed = str(data["listed"])
         self.parameters = [self.symbols[name] for name in data["parameters"]]

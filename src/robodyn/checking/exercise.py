@@ -174,17 +174,6 @@ def _judge(key, answer, hint=""):
     return feedback
 
 
-def _shape_of(value):
-    """The shape of a formula answer as `compare` reads it (a scalar is (), a 1x1 too)."""
-    from .compare import _as_sympy, _shape
-
-    obj, problem = _as_sympy(value, "it")
-    if problem:
-        return None
-    shape = _shape(obj)
-    return () if shape == (1, 1) else shape
-
-
 class Formula(_Exercise):
     """An exercise whose answer is a formula: a sympy expression, a column or a matrix.
 
@@ -236,17 +225,15 @@ class Formula(_Exercise):
                     and all(isinstance(v, numbers.Real) for v in span) and span[0] < span[1]):
                 raise ExerciseError(f"{self.where()}: ranges[{name!r}] must be (low, high) "
                                     f"with low < high, got {span!r}")
-        shape = _shape_of(expected)
-        for hint, wrong in mistakes.items():
-            if _shape_of(wrong) != shape:  # it would never be recognised
-                raise ExerciseError(f"{self.where()}: the mistake {str(hint)[:50]!r}... is not "
-                                    "a formula of the expected answer's shape")
         try:
             key = FormulaKey.build(expected, mistakes, self.up_to_sign, self.rtol,
                                    self.samples, seed, _value(self.symbols), self.up_to_factor,
                                    _value(self.others), ranges=ranges)
         except _Misconfigured as exc:
             raise ExerciseError(f"{self.where()}: {exc}") from None
+        if key.dropped:  # compare skips them; an exercise must not lose one unseen
+            raise ExerciseError(f"{self.where()}: the mistake {str(key.dropped[0])[:50]!r}... "
+                                "is not a formula of the expected answer's shape")
         if key.numeric:
             raise ExerciseError(f"{self.where()}: the expected answer is a bare number; make "
                                 "it a Number with a precision, or it would be readable in "
