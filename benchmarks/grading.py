@@ -205,6 +205,10 @@ def main(argv=None):
               f"{wall / args.count:.2f} s per submission ({args.count / wall * 60:.1f} per "
               f"minute), {cpu / args.count:.2f} s of CPU each, {graded} graded; peak memory "
               f"{peak:.0f} MiB (PSS of the grader and all under it)")
+        # the scaling: the batch's rate beside one at a time, and the most jobs can give
+        print(f"  {per / (wall / args.count):.2f}x the rate of one at a time, with {jobs} jobs "
+              f"on {len(os.sched_getaffinity(0))} cores (the ideal: "
+              f"{min(jobs, len(os.sched_getaffinity(0)))}x)")
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

@@ -27,8 +27,9 @@ Everything robodyn is timed through its public API, as a user calls it:
   drift, with E measured from the arm hanging at rest, and over a grid of wilder
   starts;
 - a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
-- `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time
-  (these two in wall-clock time: they run in processes of their own).
+- `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time in
+  a fresh kernel and that of its first cell, the imports (these in wall-clock time: they
+  run in processes of their own).
 
 Pinocchio (``pip install pin``) and the Robotics Toolbox
 (``pip install roboticstoolbox-python``) are optional: where one is missing its
@@ -352,12 +353,22 @@ def notebooks():
     except ImportError as exc:
         print(f"  notebooks: skipped ({exc})")
         return
+    from datetime import datetime
+
+    def seconds(cell):  # the kernel's own timing of one cell, as nbclient records it
+        when = cell.metadata["execution"]
+        start, end = (datetime.fromisoformat(when[k].replace("Z", "+00:00"))
+                      for k in ("iopub.execute_input", "shell.execute_reply"))
+        return (end - start).total_seconds()
+
     for path in sorted((ROOT / "lectures").glob("[0-9]*.ipynb")):
         nb = nbformat.read(path, as_version=4)
         start = time.perf_counter()
-        NotebookClient(nb, timeout=120, kernel_name="python3",
+        NotebookClient(nb, timeout=120, kernel_name="python3", record_timing=True,
                        resources={"metadata": {"path": str(path.parent)}}).execute()
         row(f"notebook {path.name}", time.perf_counter() - start, None, "goal <= 10 s")
+        setup = next(c for c in nb.cells if c.cell_type == "code")
+        row("  its first (import) cell", seconds(setup), None, "goal <= 1 s")
 
 
 if __name__ == "__main__":

@@ -15,13 +15,14 @@ from .lagrange import Derivation, LagrangianSystem, dynamicsymbols, t
 from .linearize import normal_modes
 from .loads import body_torque, point_force
 from .numeric import NumericModel
+from .printing import init_printing
 from .simulate import TorqueBreakdown, Trajectory, simulate, torque_breakdown
 
 __all__ = ["LagrangianSystem", "Derivation", "NumericModel", "Trajectory", "simulate",
            "TorqueBreakdown", "torque_breakdown", "dynamicsymbols", "t",
            "models", "checking", "constraints", "newton_euler", "trajectory",
            "actuators", "control", "plotting", "animation", "widgets",
-           "point_force", "body_torque", "normal_modes"]
+           "point_force", "body_torque", "normal_modes", "init_printing"]
 
 __version__ = "0.1.0"
 
