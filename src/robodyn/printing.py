@@ -6,6 +6,9 @@ importing sympy.physics.vector takes a fifth to a third of a second, a notebook'
 first cell is quicker without it, and a page that shows no formula never pays it.
 """
 
+import builtins
+import sys
+
 import sympy as sp
 
 
@@ -39,5 +42,32 @@ def init_printing(use_latex="mathjax", **options):
         >>> print(rd.printing.vlatex(theta.diff(rd.t)))   # what a notebook then shows
         \dot{\theta}
     """
+    if set(options) <= {"ip"} and _notebook(options.get("ip"), use_latex):
+        return
     sp.init_printing(use_latex=use_latex, str_printer=_vsstrrepr, pretty_printer=_vpprint,
                      latex_printer=vlatex, **options)
+
+
+def _notebook(ip, use_latex):
+    """In a notebook's kernel, what sympy.init_printing(use_latex=..., str_printer=...,
+    pretty_printer=..., latex_printer=...) does there, done; True if done.
+
+    sympy's init_printing imports IPython.terminal (and prompt_toolkit, a fifth of a second)
+    only to learn that the shell is not a terminal. Where that module is not loaded, no
+    shell can be one of its terminals: the answer is known without it. Anywhere else
+    (a terminal, plain Python, other options) this returns False and sympy decides.
+    """
+    from sympy.interactive import printing
+    from sympy.printing.printer import Printer
+
+    ip = ip if ip is not None else getattr(builtins, "get_ipython", lambda: None)()
+    if (ip is None or "IPython.terminal.interactiveshell" in sys.modules or printing.NO_GLOBAL
+            or "ipython-console" in "".join(sys.argv) or not printing._is_ipython(ip)):
+        return False
+    # what sympy does for a shell that is not a terminal: unicode (and LaTeX) on, then the
+    # formatters
+    use_latex = True if use_latex is None else use_latex
+    Printer.set_global_settings(order=None, use_unicode=True, wrap_line=None, num_columns=None)
+    printing._init_ipython_printing(ip, _vpprint, use_latex, False, None, "Transparent",
+                                    "10pt", "plain", True, vlatex, 1.0)
+    return True
