@@ -29,7 +29,7 @@ Everything robodyn is timed through its public API, as a user calls it:
 - a widget update of the 2R arm explorer (a slider moved: simulate + redraw);
 - `import robodyn` on top of sympy, numpy and scipy; each lecture notebook's run time in
   a fresh kernel and that of its first cell, the imports (these in wall-clock time: they
-  run in processes of their own).
+  run in processes of their own, with bytecode caches as a student's Python keeps them).
 
 Pinocchio (``pip install pin``) and the Robotics Toolbox
 (``pip install roboticstoolbox-python``) are optional: where one is missing its
@@ -38,6 +38,7 @@ rows say so. Install them beside robodyn in a venv of their own, not in the cour
 before they are timed. This machine is shared: compare the ratios of one run.
 """
 
+import os
 import statistics
 import subprocess
 import sys
@@ -334,6 +335,19 @@ def widget_update():
           f"{'< 1 ms' if redraw < 1e-3 else fmt(redraw):>10} {fmt(max(update - figure, 0)):>10}")
 
 
+def as_a_student_has_it():
+    """Python as a student's machine has it: bytecode caches written and read.
+
+    Where PYTHONDONTWRITEBYTECODE is set (this workplace's sessions set it), every process
+    compiles robodyn from source, a tenth to a third of a second that a student's second
+    run no longer pays. The variable is dropped for the processes started below, and one
+    import writes the caches first."""
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+    subprocess.run([sys.executable, "-c", "import robodyn.spatial, robodyn.plotting, "
+                    "robodyn.widgets, robodyn.animation, robodyn.diagrams"], check=True,
+                   capture_output=True)
+
+
 def import_time():
     code = ("import time; t0 = time.perf_counter(); import sympy, numpy, scipy.integrate; "
             "t1 = time.perf_counter(); import robodyn; t2 = time.perf_counter(); "
@@ -382,6 +396,7 @@ if __name__ == "__main__":
         single_calls(n)
     free_swing()
     widget_update()
+    as_a_student_has_it()
     import_time()
     if not QUICK:
         notebooks()

@@ -97,3 +97,72 @@ class SympyBaseline:
             state = y.tolist()  # plain floats: the math module's pace
             return state[n:] + accelerations(*state)
         return rhs
+
+
+def pinocchio_serial_arm(arm, num):
+    """A SerialArm (spatial.py) as a Pinocchio model and its data, from its DH table and the
+    numbers the ArmModel `num` binds: revolute and prismatic z joints, each link's mass,
+    centre of mass and inertia about it (in link frame i), gravity g along the arm's
+    gravity_direction.
+
+    Standard DH: frame i = frame i-1 Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i), joint i about z_{i-1};
+    Pinocchio's joint i sits at frame i-1 turned by θ_i (its placement is B_{i-1} Rz(θ_i),
+    B = Tz(d) Tx(a) Rx(α) the rest of the parent's row) and link i hangs from it at B_i.
+    Modified DH (Craig): frame i = frame i-1 Rx(α_i) Tx(a_i) Rz(θ_i) Tz(d_i), joint i about
+    z_i: the joint sits at frame i (placement Rx Tx Rz(θ) Tz(d), which Rz(q) and Tz(q)
+    commute with), its link at the joint frame itself.
+    """
+    values = {arm.parameters[k]: v for k, v in num.params.items()}
+
+    def number(x):
+        return float(sp.sympify(x).xreplace(values))
+
+    def rot(axis, angle):
+        c, s = np.cos(angle), np.sin(angle)
+        return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+                "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+
+    def Rx(angle):
+        return pin.SE3(rot("x", angle), np.zeros(3))
+
+    def Rz(angle):
+        return pin.SE3(rot("z", angle), np.zeros(3))
+
+    def T(x=0.0, z=0.0):
+        return pin.SE3(np.eye(3), np.array([x, 0.0, z]))
+
+    model = pin.Model()
+    parent, rest = 0, pin.SE3.Identity()
+    for i, ((a, alpha, d, theta), kind, (m, c, I)) in enumerate(
+            zip(arm.dh, arm.joints, arm.inertial, strict=True), start=1):
+        a, alpha, d, theta = map(number, (a, alpha, d, theta))
+        if arm.convention == "standard":
+            placement, body = rest * Rz(theta), T(z=d) * T(x=a) * Rx(alpha)
+            rest = body
+        else:
+            placement, body = Rx(alpha) * T(x=a) * Rz(theta) * T(z=d), pin.SE3.Identity()
+        joint_model = pin.JointModelRZ() if kind == "R" else pin.JointModelPZ()
+        joint = model.addJoint(parent, joint_model, placement, f"joint{i}")
+        inertia = pin.Inertia(number(m), np.array([number(x) for x in c]),
+                              np.array([[number(I[r, k]) for k in range(3)] for r in range(3)]))
+        model.appendBodyToJoint(joint, inertia, body)
+        parent = joint
+    g = number(arm.parameters["g"])
+    model.gravity.linear = g * np.array([float(x) for x in arm.gravity_direction])
+    return model, model.createData()
+
+
+def check_pinocchio_arm(num, model, data, states=20, seed=0):
+    """Assert that Pinocchio's rnea, aba and crba give robodyn's inverse_dynamics,
+    forward_dynamics and mass_matrix at random states (rtol 1e-9): a peer that computes
+    another arm must not pass for a fast one."""
+    rng = np.random.default_rng(seed)
+    for _ in range(states):
+        q, qd, x = rng.uniform(-2, 2, (3, num.n))
+        for name, theirs, ours in [
+                ("rnea", pin.rnea(model, data, q, qd, x), num.inverse_dynamics(q, qd, x)),
+                ("aba", pin.aba(model, data, q, qd, x), num.forward_dynamics(q, qd, x)),
+                ("crba", np.triu(pin.crba(model, data, q)), np.triu(num.mass_matrix(q)))]:
+            scale = max(1.0, float(np.max(np.abs(ours))))
+            assert np.allclose(theirs, ours, rtol=1e-9, atol=1e-9 * scale), \
+                f"pinocchio.{name} differs from robodyn on {num.system.name}"

@@ -286,6 +286,26 @@ def test_the_jacobian_route_gives_the_same_mass_matrix():
         assert vanishes(spatial.mass_matrix_from_jacobians(arm) - arm.mass_matrix)
 
 
+def test_mass_matrix_is_compact_and_exact():
+    """Issue 15's size goal, in sympy.count_ops with every inertial parameter a symbol: the
+    3R elbow arm's M well below KanesMethod's (810; 421 collected by parameter alone), and
+    the Puma 560's table within a quarter of KanesMethod's (44,646, benchmarks/spatial.py)."""
+    elbow = rd.models.elbow_arm()
+    assert sp.count_ops(elbow.mass_matrix) <= 350
+    assert vanishes(spatial.mass_matrix_from_jacobians(elbow) - elbow.mass_matrix)
+    assert elbow.mass_matrix[2, 2] == sp.sympify("Izz3 + a3**2*m3 + 2*a3*cx3*m3 + m3*(cx3**2 + "
+                                                 "cy3**2)", locals=elbow.parameters)
+    puma = rd.models.serial_arm(rd.models.PUMA560_DH, "RRRRRR")
+    M = puma.mass_matrix
+    assert sp.count_ops(M) <= 44646 // 4
+    # the same numbers as recursive Newton–Euler's (the numeric model) at random points
+    for seed in (1, 2):
+        values = point_values(puma, seed)
+        num = puma.numeric({k: values[s] for k, s in puma.parameters.items()})
+        q = [values[x] for x in puma.coordinates]
+        np.testing.assert_allclose(at(M, values), num.mass_matrix(q), rtol=1e-12, atol=1e-12)
+
+
 # -- structure ---------------------------------------------------------------------------------
 
 def _small_arms():
@@ -403,6 +423,167 @@ def test_numeric_right_hand_side_and_single_state_paths_agree():
     np.testing.assert_allclose(num._eval_scalar("G", *q, 0.0), num.gravity_vector(q), atol=1e-13)
     M = np.array(num._eval_scalar("M", *q)).reshape(num.n, num.n)
     np.testing.assert_allclose(M, num.mass_matrix(q), atol=1e-13)
+
+
+# -- the numeric layer's one-state and batch paths ---------------------------------------------
+#
+# One state given plainly (lists, tuples or 1-D arrays of floats) runs generated plain-Python
+# code that checks the state as it reads it; a batch runs generated numpy code in blocks. Both
+# must give the numbers of the general path and of Newton–Euler, and bad input the general
+# path's errors.
+
+def _numeric_arms():
+    """Ready arms (numbers in them) and arms with symbols, both conventions, prismatic joints."""
+    d1, a2 = sp.symbols("d1 a2", positive=True)
+    rows = [(0.1, pi / 2, d1, 0.3), (a2, -pi / 3, 0.2, 0), (0.05, 0.4, 0.1, -0.2), (0.2, 0, 0.1, 0)]
+    arms = [rd.models.puma560(), rd.models.panda(), rd.models.stanford_arm()]
+    for convention in ("standard", "modified"):
+        arm = rd.models.serial_arm(rows, "RPRP", convention=convention, gravity=(0.3, -0.5, -0.8))
+        rng = np.random.default_rng(5)
+        params = {k: float(rng.uniform(0.2, 1.0)) for k in arm.parameters}
+        for i in range(1, 5):  # full inertia matrices, positive definite
+            params |= {f"Ixy{i}": 0.02, f"Ixz{i}": -0.01, f"Iyz{i}": 0.015}
+        arms.append((arm, params))
+    return [(a, None) if not isinstance(a, tuple) else a for a in arms]
+
+
+def _no_general_path(num, monkeypatch):
+    """Make the general path fail loudly: what still answers took the one-state code."""
+    def refuse(**arrays):
+        raise AssertionError("the general path was taken")
+    monkeypatch.setattr(num, "_states", refuse)
+
+
+@pytest.mark.parametrize("k", range(5))
+def test_one_state_code_equals_the_general_path_and_newton_euler(k, monkeypatch):
+    arm, params = _numeric_arms()[k]
+    num, n = arm.numeric(params), arm.n
+    rng = np.random.default_rng(k)
+    q, qd, qdd = rng.uniform(-1.5, 1.5, (3, 4, n))
+    # the general path: a batch
+    tau, M, h = num.inverse_dynamics(q, qd, qdd), num.mass_matrix(q), num.bias(q, qd)
+    G, E = num.gravity_vector(q), num.energy(q, qd)
+    qdd_of = num.forward_dynamics(q, qd, tau)
+    # M by composite bodies, column j also the torque of q̈ = e_j at rest, less G
+    for j in range(n):
+        unit = np.zeros((4, n))
+        unit[:, j] = 1.0
+        np.testing.assert_allclose(M[:, :, j], num.inverse_dynamics(q, 0 * q, unit) - G,
+                                   atol=1e-12)
+    np.testing.assert_allclose(tau, np.einsum("sij,sj->si", M, qdd) + h, atol=1e-11)
+    np.testing.assert_allclose(qdd_of, qdd, atol=1e-9)
+    # Newton–Euler on floats, the recursion itself (not the generated code)
+    chain = spatial._NumericChain(arm, num.params)
+    np.testing.assert_allclose(
+        chain.torques(q[0].tolist(), qd[0].tolist(), qdd[0].tolist(), math.cos, math.sin),
+        tau[0], atol=1e-12)
+    _no_general_path(num, monkeypatch)
+    for s in range(4):
+        for kind in (list, tuple, np.array):
+            x, v, a = kind(q[s].tolist()), kind(qd[s].tolist()), kind(qdd[s].tolist())
+            np.testing.assert_allclose(num.inverse_dynamics(x, v, a), tau[s], atol=1e-12)
+            np.testing.assert_allclose(num.mass_matrix(x), M[s], atol=1e-13)
+            np.testing.assert_allclose(num.bias(x, v), h[s], atol=1e-12)
+            np.testing.assert_allclose(num.gravity_vector(x), G[s], atol=1e-12)
+            assert abs(num.energy(x, v) - E[s]) < 1e-11
+            np.testing.assert_allclose(num.forward_dynamics(x, v, tau[s].tolist()), qdd[s],
+                                       atol=1e-9)
+            np.testing.assert_allclose(num.forward_dynamics(x, v),
+                                       np.linalg.solve(M[s], -h[s]), atol=1e-9)
+        assert num.mass_matrix(q[s].tolist()).shape == (n, n)
+        assert isinstance(num.energy(q[s].tolist(), qd[s].tolist()), float)
+    # ints are one state given plainly too; t may be an int
+    zeros = [0] * n
+    np.testing.assert_allclose(num.inverse_dynamics(zeros, zeros, zeros, t=1),
+                               num.gravity_vector([0.0] * n), atol=1e-13)
+
+
+@pytest.mark.parametrize("method, count", [("forward_dynamics", 3), ("inverse_dynamics", 3),
+                                           ("mass_matrix", 1), ("bias", 2),
+                                           ("gravity_vector", 1), ("energy", 2)])
+def test_one_state_bad_input_gets_the_general_paths_error(method, count):
+    num = rd.models.puma560().numeric()
+    call = getattr(num, method)
+    good = [0.1] * 6
+    bad = [([0.1] * 5, ValueError, "q has 5 entries but the Puma 560 has 6 coordinates"),
+           ([0.1] * 7, ValueError, "q has 7 entries"),
+           ([0.1] * 5 + [math.nan], ValueError, r"q contains a NaN or infinite value: q\[5\]"),
+           ([math.inf] + [0.1] * 5, ValueError, r"q contains a NaN or infinite value: q\[0\]"),
+           ([True] * 6, TypeError, "q must be a list of 6 real numbers"),
+           (["0.1"] * 6, TypeError, "q must be a list of 6 real numbers"),
+           ([0.1] * 5 + [1j], TypeError, "q must be a list of 6 real numbers"),
+           (None, TypeError, "q must be a list of 6 real numbers"),
+           ("abcdef", TypeError, "q must be a list of 6 real numbers")]
+    for value, error, message in bad:
+        with pytest.raises(error, match=message):
+            call(value, *[good] * (count - 1))
+    if count > 1:  # the last argument read, checked as well
+        name = {"forward_dynamics": "tau", "inverse_dynamics": "qdd"}.get(method, "qd")
+        with pytest.raises(ValueError, match=rf"{name} contains a NaN"):
+            call(*[good] * (count - 1), [0.1] * 5 + [math.nan])
+        with pytest.raises(TypeError, match=f"{name} must be a list of 6 real numbers"):
+            call(*[good] * (count - 1), [False] * 6)
+    if method != "energy":  # energy takes t as it comes (a serial arm does not depend on it)
+        with pytest.raises(TypeError, match="t must be a number"):
+            call(*[good] * count, t="now")
+    # numbers given another way answer the same: ints, numpy floats, a float32 array
+    floats = call(*[[0.0, 1.0, 0.0, 1.0, 0.0, 1.0]] * count)
+    for other in ([0, 1, 0, 1, 0, 1], [np.float64(x) for x in (0, 1, 0, 1, 0, 1)],
+                  np.array([0, 1, 0, 1, 0, 1], dtype=np.float32)):
+        np.testing.assert_allclose(call(*[other] * count), floats, rtol=1e-12, atol=1e-12)
+
+
+def test_a_singular_mass_matrix_is_refused_on_every_path():
+    arm = rd.models.polar_arm()
+    num = arm.numeric(dict.fromkeys(arm.parameters, 0.0) | {"g": 9.81})
+    for q in ([0.1, 0.2], np.array([0.1, 0.2]), np.array([[0.1, 0.2], [0.3, 0.4]])):
+        with pytest.raises(ValueError, match="mass matrix M.q. of the RP polar arm is singular"):
+            num.forward_dynamics(q, np.zeros_like(np.asarray(q)))
+    with pytest.raises(np.linalg.LinAlgError):  # the integrator's right-hand side: numpy's
+        num.ode_rhs()(0.0, np.array([0.1, 0.2, 0.0, 0.0]))
+
+
+def test_batches_in_blocks_equal_one_state_at_a_time(monkeypatch):
+    """Blocks of a batch (a shorter last one), the tangent of the half angle for the sines
+    and cosines (at and near multiples of π/2 too), and the complex steps of C."""
+    num = rd.models.panda().numeric()
+    n = num.n
+    rng = np.random.default_rng(4)
+    q, qd, qdd = rng.uniform(-3, 3, (3, 23, n))
+    q[:8, 0] = [math.pi, -math.pi, math.pi / 2, -math.pi / 2, 0.0, 1e-9, 3 * math.pi, 1e5]
+    C_stacked = num.coriolis_matrix(q, qd)  # the n complex steps as one batch
+    monkeypatch.setattr(spatial, "_BLOCK", 5)
+    tau, M, E = num.inverse_dynamics(q, qd, qdd), num.mass_matrix(q), num.energy(q, qd)
+    qdd_of = num.forward_dynamics(q, qd, tau)
+    C = num.coriolis_matrix(q, qd)  # a step at a time, each batch in blocks
+    np.testing.assert_allclose(C, C_stacked, atol=1e-13)
+    for s in range(23):
+        x, v, a = q[s].tolist(), qd[s].tolist(), qdd[s].tolist()
+        np.testing.assert_allclose(tau[s], num.inverse_dynamics(x, v, a), atol=1e-12)
+        np.testing.assert_allclose(M[s], num.mass_matrix(x), atol=1e-13)
+        assert abs(E[s] - num.energy(x, v)) < 1e-11
+        np.testing.assert_allclose(qdd_of[s], qdd[s], atol=1e-8)
+        np.testing.assert_allclose(C[s], num.coriolis_matrix(x, v), atol=1e-13)
+    # C q̇ + G is h; Ṁ = C + Cᵀ (Ṁ by a finite difference along q̇)
+    np.testing.assert_allclose(np.einsum("sij,sj->si", C, qd) + num.gravity_vector(q),
+                               num.bias(q, qd), atol=1e-11)
+    step = 1e-6
+    Mdot = (num.mass_matrix(q + step * qd) - num.mass_matrix(q - step * qd)) / (2 * step)
+    np.testing.assert_allclose(Mdot, C + np.swapaxes(C, 1, 2), atol=1e-7)
+
+
+def test_the_right_hand_side_falls_back_where_its_code_cannot_answer():
+    num = rd.models.puma560().numeric()
+    y = np.full(12, 0.3)
+    ones = num.ode_rhs(lambda time, q, qd: np.ones(6))(0.0, y)
+    # a number broadcasts to every joint, as numpy does; a list is read as it is
+    np.testing.assert_allclose(num.ode_rhs(lambda time, q, qd: 1.0)(0.0, y), ones, atol=1e-14)
+    np.testing.assert_allclose(num.ode_rhs(lambda time, q, qd: [1.0] * 6)(0.0, y), ones,
+                               atol=1e-14)
+    np.testing.assert_allclose(ones[6:], num.forward_dynamics(y[:6], y[6:], np.ones(6)),
+                               atol=1e-12)
+    with pytest.raises(ValueError, match="could not be broadcast"):
+        num.ode_rhs(lambda time, q, qd: np.ones(5))(0.0, y)
 
 
 # -- parameters and bad input ------------------------------------------------------------------

@@ -398,28 +398,8 @@ def _rhs_source(n, M, h, q, v, time, p):
     forced_checked = ["    if tau is not None:", *_read_state("tau", torques, " " * 8),
                       *_check_plain(torques, " " * 8),
                       *(f"        b{i} += tau{i}" for i in range(n))]
-    solve = []  # q̈ from M and b = τ - h
-    if n == 1:
-        solve.append("    a0 = b0 / m00")
-    elif n == 2:
-        solve += ["    det = m00 * m11 - m01 * m01",
-                  "    a0 = (m11 * b0 - m01 * b1) / det",
-                  "    a1 = (m00 * b1 - m01 * b0) / det"]
-    else:  # M = L Lᵀ, then L z = b and Lᵀ a = z, unrolled
-        def m(i, j):
-            return f"m{min(i, j)}{max(i, j)}"
-        for j in range(n):
-            square = " - ".join([m(j, j)] + [f"L{j}{k} * L{j}{k}" for k in range(j)])
-            solve.append(f"    d{j} = 1.0 / sqrt({square})")
-            for i in range(j + 1, n):
-                rest = "".join(f" - L{i}{k} * L{j}{k}" for k in range(j))
-                solve.append(f"    L{i}{j} = ({m(i, j)}{rest}) * d{j}")
-        for i in range(n):
-            rest = "".join(f" - L{i}{k} * z{k}" for k in range(i))
-            solve.append(f"    z{i} = (b{i}{rest}) * d{i}")
-        for i in reversed(range(n)):
-            rest = "".join(f" - L{k}{i} * a{k}" for k in range(i + 1, n))
-            solve.append(f"    a{i} = (z{i}{rest}) * d{i}")
+    # q̈ from M and b = τ - h
+    solve = _solve_lines(n, lambda i, j: f"m{min(i, j)}{max(i, j)}", lambda i: f"b{i}", "a")
     coordinates, rates = [names[s] for s in q], [names[s] for s in v]
     accelerations = [f"a{i}" for i in range(n)]
     # the same body twice: for the integrator (y an array, the rates returned too) and for
@@ -440,6 +420,34 @@ class _NotPlain(Exception):
     """Raised by generated one-state code given something other than one state of plain
     floats: the caller then takes its general path, which checks the input and says what
     is wrong."""
+
+
+def _solve_lines(n, m, b, out, indent="    "):
+    """Lines of plain Python that solve M x = b for x = out0, out1, ...: m(i, j) and b(i)
+    are the expressions of the entries. In closed form for n <= 2, else by an unrolled
+    Cholesky factorization M = L Lᵀ, then L z = b and Lᵀ x = z (M is symmetric positive
+    definite; a singular M fails with ZeroDivisionError or ValueError, and the caller's
+    general path says so)."""
+    if n == 1:
+        return [f"{indent}{out}0 = {b(0)} / {m(0, 0)}"]
+    if n == 2:
+        return [f"{indent}det = {m(0, 0)} * {m(1, 1)} - {m(0, 1)} * {m(0, 1)}",
+                f"{indent}{out}0 = ({m(1, 1)} * {b(0)} - {m(0, 1)} * {b(1)}) / det",
+                f"{indent}{out}1 = ({m(0, 0)} * {b(1)} - {m(0, 1)} * {b(0)}) / det"]
+    lines = []
+    for j in range(n):
+        square = " - ".join([m(j, j)] + [f"L{j}_{k} * L{j}_{k}" for k in range(j)])
+        lines.append(f"{indent}d{j} = 1.0 / sqrt({square})")
+        for i in range(j + 1, n):
+            rest = "".join(f" - L{i}_{k} * L{j}_{k}" for k in range(j))
+            lines.append(f"{indent}L{i}_{j} = ({m(i, j)}{rest}) * d{j}")
+    for i in range(n):
+        rest = "".join(f" - L{i}_{k} * z{k}" for k in range(i))
+        lines.append(f"{indent}z{i} = ({b(i)}{rest}) * d{i}")
+    for i in reversed(range(n)):
+        rest = "".join(f" - L{k}_{i} * {out}{k}" for k in range(i + 1, n))
+        lines.append(f"{indent}{out}{i} = (z{i}{rest}) * d{i}")
+    return lines
 
 
 def _read_state(arg, names, indent="    "):

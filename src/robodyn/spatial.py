@@ -49,6 +49,7 @@ from sympy.core.add import _unevaluated_Add
 from sympy.core.mul import _unevaluated_Mul
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
+from .numeric import _check_plain, _NotPlain, _read_state, _solve_lines
 
 __all__ = ["rot_x", "rot_y", "rot_z", "skew", "dh_transform", "forward_kinematics",
            "propagate_velocities", "kinetic_energy", "inertia_matrix", "SerialArm",
@@ -597,6 +598,16 @@ class _Algebra:
                 p = alt
         return p
 
+    def display_form(self, p):
+        """p in whichever of its cos and sin forms has fewest terms (`shortest`), and in sums
+        of angles of parallel joints if that has fewer still: the same value."""
+        p = self.shortest(p)
+        if self._to_sums:
+            alt = self.shortest(self.reduce(p.compose(self._to_sums)))
+            if len(alt) < len(p):
+                p = alt
+        return p
+
     def diff(self, p, i):
         """∂p/∂q_i: the chain rule through cos and sin of joint i's angle, or the prismatic
         coordinate itself."""
@@ -623,11 +634,7 @@ class _Algebra:
         if not p:
             return sp.S.Zero
         if shortest:
-            p = self.shortest(p)
-            if self._to_sums:  # the same in sums of angles, if that is shorter still
-                alt = self.shortest(self.reduce(p.compose(self._to_sums)))
-                if len(alt) < len(p):
-                    p = alt
+            p = self.display_form(p)
         monomials = list(p.keys())
         common = tuple(min(e) for e in zip(*monomials))
         coeffs = list(p.values())
@@ -656,6 +663,155 @@ class _Algebra:
         if key not in self._powers:
             self._powers[key] = self._image[k] ** e
         return self._powers[key]
+
+
+def _product(*factors):
+    """The factors multiplied, ones left out; a number times a sum is kept as it is (sympy
+    would multiply the number out, 2*(a + b) -> 2*a + 2*b, and undo the factoring)."""
+    factors = [f for f in factors if f != 1]
+    if not factors:
+        return sp.S.One
+    if len(factors) == 1:
+        return factors[0]
+    if len(factors) == 2 and factors[0].is_Number and factors[1].is_Add:
+        return _unevaluated_Mul(*factors)
+    return sp.Mul(*factors)
+
+
+def _replace_squares(terms, i, j):
+    """{monomial: coefficient} with x_i² replaced by 1 - x_j², repeatedly."""
+    out, stack = {}, list(terms.items())
+    while stack:
+        mon, c = stack.pop()
+        if mon[i] >= 2:
+            rest = mon[:i] + (mon[i] - 2,) + mon[i + 1:]
+            stack += [(rest, c), (rest[:j] + (rest[j] + 2,) + rest[j + 1:], -c)]
+        else:
+            out[mon] = out.get(mon, 0) + c
+    return {m: c for m, c in out.items() if c}
+
+
+class _Horner:
+    """Σ β_k p_k (β_k sums of parameters, p_k polynomials of the ring) as one expression,
+    nested by Horner's rule: the factor that recurs most in the terms (a sine or cosine, a
+    DH length, a β, a number), weighed by its size, is taken out of the terms that have it,
+    and so on in each part. An entry of M then reads (Iyy3 + a3² m3 + ...) cos(q2 + q3) +
+    ... rather than each β times its own polynomial, in which the same sines and cosines
+    recur. Exact: the terms are only regrouped. A factor is taken out only where that
+    saves at least `least` operations, so that a small entry stays collected by parameter,
+    as it is written by hand."""
+
+    def __init__(self, alg, betas, least=3):
+        self.alg, self.least = alg, least
+        self.width = len(alg._image)
+        self.images = list(alg._image) + list(betas)
+        if getattr(alg, "_sizes", None) is None:
+            alg._sizes = [sp.count_ops(x) + 1 for x in alg._image]  # + its multiplication
+        self.sizes = alg._sizes + [sp.count_ops(x) + 1 for x in betas]
+        self._powers, self._memo = {}, {}
+
+    def expr(self, polys):
+        """Σ β_k polys[k], nested."""
+        count = len(polys)
+        terms = {(*mon, *(int(j == k) for j in range(count))): c
+                 for k, p in enumerate(polys) for mon, c in p.items()}
+        return self._nest(terms) if terms else sp.S.Zero
+
+    def _power(self, k, e):
+        if k < self.width:
+            return self.alg._power(k, e)
+        if (k, e) not in self._powers:
+            self._powers[k, e] = self.images[k] ** e
+        return self._powers[k, e]
+
+    def _term(self, mon, c):
+        factors = [self._power(k, e) for k, e in enumerate(mon) if e]
+        if c == 1 or c == -1:
+            value = _product(*factors)
+            return value if c == 1 else -value
+        return _product(self.alg._number(c), *factors)
+
+    def _nest(self, terms):
+        """The terms in their shorter trigonometric form, their common monomial and their
+        rational content (for an arm with decimal lengths, a whole number only) taken out,
+        the rest nested."""
+        key = frozenset(terms.items())
+        if key in self._memo:
+            return self._memo[key]
+        if len(terms) == 1:
+            (mon, c), = terms.items()
+            value = self._term(mon, c)
+        else:
+            terms = self._shortest(terms)
+            common = tuple(min(e) for e in zip(*terms))
+            terms = {tuple(a - b for a, b in zip(m, common)): c for m, c in terms.items()}
+            content = self.alg.ring.domain.one
+            coeffs = list(terms.values())
+            if not self.alg.floats or all(c.denominator == 1 for c in coeffs):
+                content = self.alg.ring.domain(math.gcd(*(int(c.numerator) for c in coeffs)),
+                                               math.lcm(*(int(c.denominator) for c in coeffs)))
+                if all(c < 0 for c in coeffs):
+                    content = -content
+                terms = {m: c / content for m, c in terms.items()}
+            outside = [self._power(k, e) for k, e in enumerate(common) if e]
+            value = _product(self.alg._number(content), *outside, self._inner(terms))
+        self._memo[key] = value
+        return value
+
+    def _shortest(self, terms):
+        """The terms with sin² = 1 - cos² or cos² = 1 - sin² of a pair used where that
+        gives fewer terms (a part of an entry may be shorter in the other form)."""
+        for k in range(len(self.alg.pair_args)):
+            for drop in (2 * k, 2 * k + 1):
+                alt = _replace_squares(terms, drop, drop ^ 1)
+                if len(alt) < len(terms):
+                    terms = alt
+        return terms
+
+    def _inner(self, terms):
+        if len(terms) == 1:
+            (mon, c), = terms.items()
+            return self._term(mon, c)
+        best = self._best(terms)
+        if best is None:
+            return sp.Add(*(self._term(m, c) for m, c in terms.items()))
+        kind, x = best
+        inside, rest = {}, {}
+        if kind == "factor":
+            for m, c in terms.items():
+                if m[x]:
+                    inside[m[:x] + (m[x] - 1,) + m[x + 1:]] = c
+                else:
+                    rest[m] = c
+            part = _product(self._power(x, 1), self._nest(inside))
+        else:  # a number, with the sign most of its terms have
+            negative = 2 * sum(1 for c in terms.values() if c == -x) > sum(
+                1 for c in terms.values() if abs(c) == x)
+            x = -x if negative else x
+            for m, c in terms.items():
+                if abs(c) == abs(x):
+                    inside[m] = c / x
+                else:
+                    rest[m] = c
+            part = _product(self.alg._number(x), self._nest(inside))
+        return sp.Add(part, self._nest(rest)) if rest else part
+
+    def _best(self, terms):
+        """("factor", k) or ("number", c), whichever saves most, or None if nothing saves
+        `least` operations: taking a factor of size s out of n terms saves (n - 1) s."""
+        best, most = None, self.least - 1
+        for k in range(len(self.images)):
+            saving = (sum(1 for m in terms if m[k]) - 1) * self.sizes[k]
+            if saving > most:
+                best, most = ("factor", k), saving
+        counts = {}
+        for c in terms.values():
+            if abs(c) != 1:
+                counts[abs(c)] = counts.get(abs(c), 0) + 1
+        for c, n in counts.items():
+            if n - 1 > most:
+                best, most = ("number", c), n - 1
+        return best
 
 
 def _vec(alg, entries):
@@ -832,8 +988,9 @@ class SerialArm(LagrangianSystem):
     """The LagrangianSystem of a serial chain of revolute and prismatic joints in space.
 
     Made by `serial_arm` (and the ready arms of `models`). M, C and G are closed forms
-    from velocity propagation, collected by parameter; besides every LagrangianSystem field
-    the arm has:
+    from velocity propagation, collected by parameter (the entries of M with symbolic
+    inertias also nested by Horner's rule, the recurring sines and cosines written once);
+    besides every LagrangianSystem field the arm has:
 
     * ``dh`` (the rows, exact), ``joints``, ``convention``, ``gravity_direction``;
     * ``frames``: the 4x4 transforms T_0i of the link frames in the base, i = 0..n;
@@ -928,12 +1085,13 @@ class SerialArm(LagrangianSystem):
 
     # -- the closed forms, each made on first use --------------------------------------------
     def _build_mass_matrix(self):
-        """M from the regressor of velocity propagation, collected by parameter."""
+        """M from the regressor of velocity propagation, collected by parameter and nested
+        by Horner's rule (_nested)."""
         n = self.n
         self._Y = self._chain.mass_regressor()
         M = sp.zeros(n, n)
         for (j, k), entry in self._Y.items():
-            M[j, k] = M[k, j] = self._collected(entry)
+            M[j, k] = M[k, j] = self._summed(entry) if self._numbers else self._nested(entry)
         return M
 
     @property
@@ -1045,6 +1203,18 @@ class SerialArm(LagrangianSystem):
             else:
                 terms.append(sp.Add(*groups[key]) * alg.expr(key))
         return sp.Add(*terms)
+
+    def _nested(self, entry):
+        """Σ β · (its polynomial), the β with the same polynomial summed (as in _collected),
+        then nested by Horner's rule over the sines and cosines, lengths and β (_Horner):
+        the same value, with the recurring factors written once."""
+        alg = self._chain.alg
+        groups = {}
+        for (i, name), poly in entry.items():
+            if poly:
+                groups.setdefault(poly, []).append(self._lumped[i][name])
+        betas = [sp.Add(*group) for group in groups.values()]
+        return _Horner(alg, betas).expr([alg.display_form(p) for p in groups])
 
     def _summed_poly(self, entry):
         """Σ β · (its polynomial) for numeric β, as one polynomial."""
@@ -1515,17 +1685,54 @@ class _NumericChain:
         g = self.gravity if gravity else (0, 0, 0)
         return _rnea(geometry, self.joints, self.convention, self.links, qd, qdd, g)
 
-    def mass_matrix_columns(self, q, cos, sin):
-        """M column by column: the torques of a unit acceleration at rest, without gravity."""
+    def mass_matrix(self, q, cos, sin):
+        """M as rows, by composite rigid bodies: column j is the torque that a unit q̈_j at
+        rest, without gravity, needs (what Newton–Euler with q̈ = e_j gives), found from
+        the composite of links j..n (its mass, first moment and inertia about joint j's
+        origin, summed from the tip) and carried down to the joints below. A third of
+        the operations of n Newton–Euler sweeps for six joints."""
         geometry = self.geometry(q, cos, sin)
-        n = self.n
-        zeros = [0] * n
-        cols = []
-        for j in range(n):
-            unit = [1 if k == j else 0 for k in range(n)]
-            cols.append(_rnea(geometry, self.joints, self.convention, self.links, zeros, unit,
-                              (0, 0, 0)))
-        return cols  # cols[j][i] = M[i][j]
+        n, standard = self.n, self.convention == "standard"
+        # where frame i's origin is from the one before, in frame i (standard: p*_i = Rᵀ p,
+        # constant for a revolute joint) or in frame i - 1 (modified: p itself, constant)
+        offsets = []
+        for (_, p), (a, ca, sa, d, *_, kind), qi in zip(geometry, self.rows, q, strict=True):
+            length = d if kind == "R" else _add(qi, d)
+            offsets.append((a, _mul(length, sa), _mul(length, ca)) if standard else p)
+        composite, below = [None] * n, None
+        for i in reversed(range(n)):
+            m, c, I = self.links[i]  # link i about the origin of its frame
+            cc = _add(*(_mul(x, x) for x in c))
+            body = (m, _scale3(m, c), tuple(
+                tuple(_add(I[r][k], _mul(m, _add(cc if r == k else 0, _neg(_mul(c[r], c[k])))))
+                      for k in range(3)) for r in range(3)))
+            R, _ = geometry[i]
+            if standard:  # joint i turns frame i + 1 about the z of frame i, at its origin
+                m, h, J = body if below is None else _composite_sum(body, below)
+                h, J = _shift_inertia(m, h, J, offsets[i])
+                composite[i] = below = (m, _rot(R, h), _rotate_inertia(R, J))
+            else:  # joint i turns frame i + 1 about its own z
+                m, h, J = composite[i] = body if below is None else _composite_sum(body, below)
+                h, J = _shift_inertia(m, _rot(R, h), _rotate_inertia(R, J), offsets[i])
+                below = (m, h, J)
+        M = [[0] * n for _ in range(n)]
+        for j, kind in enumerate(self.joints):
+            m, h, J = composite[j]
+            if kind == "R":  # the force and moment of a unit angular acceleration about z
+                f, moment = (_neg(h[1]), h[0], 0), (J[0][2], J[1][2], J[2][2])
+            else:  # of a unit acceleration along z
+                f, moment = (0, 0, m), (h[1], _neg(h[0]), 0)
+            M[j][j] = moment[2] if kind == "R" else f[2]
+            for i in reversed(range(j)):  # carried from joint i + 1 to joint i
+                R, _ = geometry[i] if standard else geometry[i + 1]
+                if standard:
+                    moment = _plus3(moment, _cross3(offsets[i], f))
+                    f, moment = _rot(R, f), _rot(R, moment)
+                else:
+                    f, moment = _rot(R, f), _rot(R, moment)
+                    moment = _plus3(moment, _cross3(offsets[i + 1], f))
+                M[i][j] = M[j][i] = moment[2] if self.joints[i] == "R" else f[2]
+        return M
 
     def energy(self, q, qd, cos, sin):
         geometry = self.geometry(q, cos, sin)
@@ -1574,6 +1781,40 @@ class _NumericChain:
         return np.array(out)
 
 
+def _composite_sum(a, b):
+    """Two bodies' (mass, first moment, inertia), about the same point in the same frame, as
+    one body's."""
+    (m1, h1, J1), (m2, h2, J2) = a, b
+    return (_add(m1, m2), _plus3(h1, h2),
+            tuple(tuple(_add(x, y) for x, y in zip(r1, r2, strict=True))
+                  for r1, r2 in zip(J1, J2, strict=True)))
+
+
+def _shift_inertia(m, h, J, r):
+    """First moment and inertia about the point at -r instead of the origin (each position
+    x' becomes x = r + x'): h + m r, and J + m (r·r E - r rᵀ) + 2 (r·h) E - r hᵀ - h rᵀ."""
+    rh = _add(*(_mul(x, y) for x, y in zip(r, h, strict=True)))
+    rr = _add(*(_mul(x, x) for x in r))
+    out = [[0] * 3 for _ in range(3)]
+    for i in range(3):
+        for k in range(i, 3):
+            diagonal = _add(_mul(m, rr), _mul(2, rh)) if i == k else 0
+            off = _add(_mul(m, _mul(r[i], r[k])), _mul(r[i], h[k]), _mul(h[i], r[k]))
+            out[i][k] = out[k][i] = _add(J[i][k], diagonal, _neg(off))
+    return _plus3(h, _scale3(m, r)), tuple(map(tuple, out))
+
+
+def _rotate_inertia(R, J):
+    """R J Rᵀ of a symmetric J, each entry of the upper triangle computed once."""
+    RJ = tuple(tuple(_add(*(_mul(R[r][k], J[k][c]) for k in range(3))) for c in range(3))
+               for r in range(3))
+    out = [[0] * 3 for _ in range(3)]
+    for r in range(3):
+        for c in range(r, 3):
+            out[r][c] = out[c][r] = _add(*(_mul(RJ[r][k], R[c][k]) for k in range(3)))
+    return tuple(map(tuple, out))
+
+
 def _num(x):
     """A constant as a float, or the int 0 (which the recursion skips) if it is zero."""
     x = float(x)
@@ -1611,11 +1852,17 @@ def _arm_model_class():
         the closed forms, so that six or seven joints are as quick as two:
 
         * ``inverse_dynamics``, ``bias`` (C q̇ + G) and ``gravity_vector``: O(n) per
-          sample, vectorized over a leading sample axis;
-        * ``mass_matrix``: column j is the torque of a unit q̈_j at rest without gravity;
+          sample, vectorized over a leading sample axis (numpy code run in blocks of
+          samples, each operation into a buffer of its own);
+        * ``mass_matrix``: column j is the torque of a unit q̈_j at rest without gravity,
+          found by composite rigid bodies;
         * ``coriolis_matrix``: the Christoffel C, from ∂M/∂q by complex steps;
-        * ``forward_dynamics``, ``energy``, ``ode_rhs`` (one state of plain floats), and
-          ``frames(q)``, the link frames as 4x4 arrays.
+        * ``forward_dynamics`` (M solved by an unrolled Cholesky factorization for one
+          state), ``energy``, ``ode_rhs``, and ``frames(q)``, the link frames as 4x4 arrays.
+
+        One state given plainly (lists, tuples or 1-D arrays of floats) runs generated
+        plain-Python code that checks the state as it reads it, in microseconds; anything
+        else takes the general path, whose checks say what is wrong.
 
         Example:
             >>> import robodyn as rd
@@ -1633,6 +1880,32 @@ def _arm_model_class():
             self._p = tuple(self.params.values())
             self._k = {}
             self._code = system._cached("arm code", lambda: _ArmCode(system))
+            self._functions = {}  # (program, kind) -> its generated function, these parameters
+
+        def _function(self, name, kind):
+            """The generated function of program `name` printed as `kind` ("raw", "one",
+            "arrays": then with its number of buffers; "rhs": rhs and accelerations), its
+            parameters bound to this model's, made on first use."""
+            key = (name, kind)
+            if key not in self._functions:
+                scope = self._code.bind("rhs" if kind == "rhs" else name, kind, self._p)
+                if kind == "rhs":
+                    self._functions["rhs", kind] = scope["rhs"]
+                    self._functions["accelerations", kind] = scope["accelerations"]
+                else:
+                    self._functions[key] = (scope[name], scope["BUFFERS"]) \
+                        if kind == "arrays" else scope[name]
+            return self._functions[key]
+
+        def _single(self, name, t, *states, kind="one"):
+            """The generated one-state function `name` at the states as the user gave them:
+            its answer, or None where they are not one state of plain numbers (or the
+            numbers leave its domain): then the general path checks them and answers."""
+            function = self._functions.get((name, kind)) or self._function(name, kind)
+            try:
+                return function(t, *states)
+            except _NOT_ONE:
+                return self._retry(function, t, states)  # ints as floats, say
 
         # -- states ----------------------------------------------------------------------
         def _states(self, **arrays):
@@ -1647,59 +1920,83 @@ def _arm_model_class():
             out = [np.broadcast_to(np.atleast_2d(a), (N, self.n)) for a in checked.values()]
             return out, batch, N
 
-        def _run(self, name, *arrays, complex_step=False):
-            """The generated function `name` on (samples, n) arrays: a list of entries, each
-            an array over the samples (or a constant)."""
-            N = arrays[0].shape[0]
-            if N == 1 and not complex_step:
-                args = [x for a in arrays for x in a[0].tolist()]
-                return self._code.function(name, math)(*args, self._p)
-            args = [np.ascontiguousarray(a[:, i]) for a in arrays for i in range(self.n)]
-            return self._code.function(name, np)(*args, self._p)
+        def _run(self, name, *arrays, dtype=float):
+            """The generated program `name` on (samples, n) arrays: (samples, outputs).
 
-        @staticmethod
-        def _stack(values, N, shape, dtype=float):
-            out = np.empty((N, int(np.prod(shape))), dtype=dtype)
-            for k, v in enumerate(values):
-                out[:, k] = v  # a constant broadcasts here
-            return out.reshape((N, *shape))
+            A batch is worked through in blocks of _BLOCK samples: each input coordinate
+            copied into a contiguous row, each operation a ufunc into a buffer row, so
+            that the temporaries stay in cache and no operation allocates."""
+            N, n = arrays[0].shape[0], self.n
+            if N == 1 and dtype is float:
+                values = self._function(name, "raw")(*(x for a in arrays for x in a[0].tolist()))
+                return np.array([values], dtype=float)
+            function, count = self._function(name, "arrays")
+            width = len(self._code.program(name).outputs)
+            block = min(N, _BLOCK)
+            rows = np.empty((len(arrays) * n, block), dtype)
+            work = np.empty((count + width + 1, block), dtype)
+            out = np.empty((N, width), dtype)
+            size = 0
+            for start in range(0, N, block):
+                if min(block, N - start) != size:  # the first block, and a shorter last one
+                    size = min(block, N - start)
+                    inputs, views = list(rows[:, :size]), list(work[:, :size])
+                    buffers, outputs = views[:count], views[count:count + width]
+                for k, a in enumerate(arrays):
+                    rows[k * n:(k + 1) * n, :size] = a[start:start + size].T
+                function(buffers, outputs, views[-1], *inputs)
+                out[start:start + size] = work[count:count + width, :size].T
+            return out
 
         @staticmethod
         def _check_time(t):
             check_array(t, "t", "a number (the time: a serial arm does not depend on it)")
 
         # -- dynamics --------------------------------------------------------------------
-        def _Mh(self, q, qd):
-            N, n = q.shape[0], self.n
-            values = self._run("Mh", q, qd)
-            return self._stack(values[:n * n], N, (n, n)), self._stack(values[n * n:], N, (n,))
-
+        # One state given plainly (lists, tuples or 1-D arrays of floats, t a number) runs
+        # the generated plain-Python code, which checks the state as it reads it (ints are
+        # converted on a second try); anything else (a batch, a bad value) takes the
+        # general path, whose checks say what is wrong.
         def mass_matrix(self, q, t=0.0):
             """M(q): (n, n), or (samples, n, n); column j by Newton–Euler with q̈ = e_j."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                out = self._single("M", t, q)
+                if out is not None:  # n² floats: fromiter makes the array fastest
+                    return _fromiter(out, float, len(out)).reshape(self.n, self.n)
             self._check_time(t)
             (q,), batch, N = self._states(q=q)
-            M, _ = self._Mh(q, np.zeros_like(q))
+            M = self._run("M", q).reshape(N, self.n, self.n)
             return M if batch else M[0]
 
         def _torques(self, name, *arrays):
             arrays, batch, N = self._states(**dict(zip(("q", "qd", "qdd"), arrays)))
-            tau = self._stack(self._run(name, *arrays), N, (self.n,))
+            tau = self._run(name, *arrays)
             return tau if batch else tau[0]
 
         def inverse_dynamics(self, q, qd, qdd, t=0.0):
             """τ = M q̈ + C q̇ + G by recursive Newton–Euler: O(n) per sample."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                out = self._single("tau", t, q, qd, qdd)
+                if out is not None:
+                    return _array(out)
             self._check_time(t)
             return self._torques("tau", q, qd, qdd)
 
         def bias(self, q, qd, t=0.0):
             """h = C(q, q̇) q̇ + G(q): the torques at zero acceleration."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                out = self._single("h", t, q, qd)
+                if out is not None:
+                    return _array(out)
             self._check_time(t)
-            (q, qd), batch, N = self._states(q=q, qd=qd)
-            _, h = self._Mh(q, qd)
-            return h if batch else h[0]
+            return self._torques("h", q, qd)
 
         def gravity_vector(self, q, t=0.0):
             """G(q): the torques that hold the arm still."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                out = self._single("G", t, q)
+                if out is not None:
+                    return _array(out)
             self._check_time(t)
             return self._torques("G", q)
 
@@ -1715,25 +2012,38 @@ def _arm_model_class():
             self._check_time(t)
             (q, qd), batch, N = self._states(q=q, qd=qd)
             n, h = self.n, 1e-30
-            rest = np.zeros((N, n))
-            dM = []
-            for i in range(n):
-                shifted = q.astype(complex)
-                shifted[:, i] += 1j * h
-                values = self._run("Mh", shifted, rest, complex_step=True)
-                dM.append(self._stack(values[:n * n], N, (n, n), complex).imag / h)
-            D = np.array(dM).transpose(1, 0, 2, 3)  # D[s, i, k, j] = ∂M_kj/∂q_i
+            if N * n <= _BLOCK:  # the n steps of a few states as one batch
+                shifted = np.repeat(q[None].astype(complex), n, axis=0)  # (n, N, n)
+                shifted[np.arange(n), :, np.arange(n)] += 1j * h
+                values = self._run("M", shifted.reshape(n * N, n), dtype=complex)
+                D = values.imag.reshape(n, N, n, n) / h
+            else:
+                dM = []
+                for i in range(n):
+                    shifted = q.astype(complex)
+                    shifted[:, i] += 1j * h
+                    dM.append(self._run("M", shifted, dtype=complex).imag.reshape(N, n, n) / h)
+                D = np.array(dM)
+            D = D.transpose(1, 0, 2, 3)  # D[s, i, k, j] = ∂M_kj/∂q_i
             gamma = 0.5 * (D.transpose(0, 2, 1, 3) + D.transpose(0, 2, 3, 1) - D)
             C = np.einsum("skij,si->skj", gamma, qd)  # C_kj = Σ_i Γ_kij q̇_i
             return C if batch else C[0]
 
         def forward_dynamics(self, q, qd, tau=None, t=0.0):
             """q̈ = M⁻¹ (τ - C q̇ - G)."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                # the integrator's code: M from Newton–Euler, solved by Cholesky; a singular
+                # M fails there, and the general path says so
+                out = self._single("accelerations", t, q, qd, tau, kind="rhs")
+                if out is not None:
+                    return _array(out)
             self._check_time(t)
             if tau is None:
                 tau = np.zeros(self.n)
             (q, qd, tau), batch, N = self._states(q=q, qd=qd, tau=tau)
-            M, h = self._Mh(q, qd)
+            values = self._run("Mh", q, qd)
+            n = self.n
+            M, h = values[:, :n * n].reshape(N, n, n), values[:, n * n:]
             try:
                 qdd = np.linalg.solve(M, (tau - h)[..., None])[..., 0]
             except np.linalg.LinAlgError:
@@ -1744,8 +2054,12 @@ def _arm_model_class():
 
         def energy(self, q, qd, t=0.0):
             """T + V: a float, or (samples,) for a batch."""
+            if t.__class__ in _TIMES and -_BIG < t < _BIG:
+                out = self._single("E", t, q, qd)
+                if out is not None:
+                    return out
             (q, qd), batch, N = self._states(q=q, qd=qd)
-            E = self._stack(self._run("E", q, qd), N, (1,))[:, 0]
+            E = self._run("E", q, qd)[:, 0]
             return E if batch else float(E[0])
 
         def frames(self, q):
@@ -1759,42 +2073,47 @@ def _arm_model_class():
 
         # -- one state of floats: the simulation's right-hand side and the controllers ------
         def ode_rhs(self, tau_fn=None):
-            """f(t, y) = (q̇, q̈), y = (q, q̇), for scipy's solve_ivp (one state of floats)."""
-            n, p = self.n, self._p
-            Mh = self._code.function("Mh", math)
+            """f(t, y) = (q̇, q̈), y = (q, q̇), for scipy's solve_ivp (one state of floats):
+            generated plain Python, M solved by an unrolled Cholesky factorization."""
+            n = self.n
+            fast = self._function("rhs", "rhs")
+            Mh = self._function("Mh", "raw")
             solve = np.linalg.solve
             nn = n * n
 
-            def accelerations(values, tau):
-                out = Mh(*values, p)
+            def general(time, y, tau=None):  # numpy's solve: its errors, tau broadcast
+                values = y.tolist()
+                out = Mh(*values)
                 M = np.array(out[:nn], dtype=float).reshape(n, n)
                 b = np.array(out[nn:], dtype=float)
                 b = -b if tau is None else np.asarray(tau, dtype=float) - b
-                return solve(M, b).tolist()
+                return values[n:] + solve(M, b).tolist()
+
+            def rhs(time, y, tau=None):
+                try:
+                    return fast(time, y, tau)
+                except _NOT_ONE:  # M not positive definite, tau not n numbers, ...
+                    return general(time, y, tau)
 
             if tau_fn is None:
-                def rhs(time, y, tau=None):
-                    values = y.tolist()
-                    return values[n:] + accelerations(values, tau)
                 return rhs
 
             def forced(time, y):
                 state = y.copy()  # a tau_fn that changes q or qd must not change y
-                values = y.tolist()
-                return values[n:] + accelerations(values, tau_fn(time, state[:n], state[n:]))
+                return rhs(time, y, tau_fn(time, state[:n], state[n:]))
             return forced
 
         def _eval_scalar(self, name, *state):
             n = self.n
             state = [float(x) for x in state]
             if name == "tau":
-                return self._code.function("tau", math)(*state[:3 * n], self._p)
+                return self._function("tau", "raw")(*state[:3 * n])
             if name == "G":
-                return self._code.function("G", math)(*state[:n], self._p)
-            if name in ("M", "h"):
-                out = self._code.function("Mh", math)(*state[:n], *(state[n:2 * n] or
-                                                                      [0.0] * n), self._p)
-                return out[:n * n] if name == "M" else out[n * n:]
+                return self._function("G", "raw")(*state[:n])
+            if name == "M":
+                return self._function("M", "raw")(*state[:n])
+            if name == "h":
+                return self._function("h", "raw")(*state[:n], *(state[n:2 * n] or [0.0] * n))
             raise KeyError(name)
 
         def _eval(self, name, *state):
@@ -1855,9 +2174,9 @@ class _Node:
 class _Tape:
     """A straight-line program recorded from the recursions: each operation once (equal
     operations on equal operands are one node), constants folded, exact zeros and ones
-    skipped. Printed as plain Python, one assignment per operation, it runs on floats and
-    on numpy arrays alike. Recording costs microseconds per operation, where tracing with
-    sympy and taking out common subexpressions took seconds for six joints."""
+    skipped; a _Program prints it, as plain Python on floats or as numpy on blocks of
+    samples. Recording costs microseconds per operation, where tracing with sympy and
+    taking out common subexpressions took seconds for six joints."""
 
     def __init__(self):
         self.ops, self.index = [], {}
@@ -1955,86 +2274,365 @@ class _Tape:
         raise ValueError(f"the numeric layer cannot evaluate {expr}: a DH entry must be a "
                          "polynomial in the parameters, or a sine or cosine of one")
 
-    def source(self, name, args, outputs):
-        """def name(*args, p): ...; return [outputs]: the operations the outputs need."""
-        needed = [False] * len(self.ops)
+
+class _Program:
+    """The operations a tape's outputs need, rewritten for printing: each negation folded
+    into a subtraction or carried as a sign to where the value is used (x + (-y) is x - y,
+    (-x) y is -(x y), c (-x) is (-c) x), constants folded (c (d x) is (c d) x, c + (d + x)
+    is (c + d) + x), equal operations once, and the operations on the parameters alone set
+    apart (`fixed`: computed once per parameter set, not per sample).
+
+    Operands are ("c", float), ("v", name) and ("n", index into ops); each output is
+    (sign, operand). `live` holds the operations the outputs need.
+    """
+
+    def __init__(self, tape, outputs):
+        self.ops, self.fixed, self._index = [], set(), {}
+        needed = [False] * len(tape.ops)
         stack = [x.i for x in outputs if isinstance(x, _Node)]
         while stack:
             i = stack.pop()
+            if not needed[i]:
+                needed[i] = True
+                stack.extend(a.i for a in tape.ops[i][1] if isinstance(a, _Node))
+        signed = {}
+
+        def operand(x):
+            return signed[x.i] if isinstance(x, _Node) else (1, ("c", float(x)))
+
+        for i, (op, args) in enumerate(tape.ops):
             if needed[i]:
-                continue
-            needed[i] = True
-            stack.extend(a.i for a in self.ops[i][1] if isinstance(a, _Node))
+                signed[i] = self._rewrite(op, [operand(x) for x in args] if op != "var"
+                                          else args)
+        self.outputs = [operand(x) for x in outputs]
+        self.live = set()
+        stack = [r[1] for _, r in self.outputs if r[0] == "n"]
+        while stack:
+            i = stack.pop()
+            if i not in self.live:
+                self.live.add(i)
+                stack.extend(a[1] for a in self.ops[i][1] if a[0] == "n")
 
-        def ref(x):
-            if isinstance(x, _Node):
-                op, a = self.ops[x.i]
-                return a[0] if op == "var" else f"t{x.i}"
-            return repr(float(x)) if not float(x).is_integer() else repr(int(x))
+    def _rewrite(self, op, args):
+        """(sign, operand) of one operation of the tape, its operands (sign, operand)."""
+        if op == "var":
+            return 1, ("v", args[0])
+        if op == "neg":
+            (s, a), = args
+            return (1, ("c", -a[1])) if a[0] == "c" else (-s, a)
+        if op in ("cos", "sin"):  # cos is even, sin odd
+            (s, a), = args
+            return (1 if op == "cos" else s), self._node(op, a)
+        (sa, a), (sb, b) = args
+        if b[0] == "c":
+            (sa, a), (sb, b) = (sb, b), (sa, a)
+        if b[0] == "c":  # two numbers (the tape folds them: for completeness)
+            return 1, ("c", sa * a[1] * sb * b[1] if op == "mul" else sa * a[1] + sb * b[1])
+        if op == "mul":
+            if a[0] != "c":
+                return sa * sb, self._node("mul", a, b)
+            c = sa * a[1] * sb
+            inner = self.ops[b[1]] if b[0] == "n" else None
+            if inner is not None and inner[0] == "mul" and inner[1][0][0] == "c":
+                c, b = c * inner[1][0][1], inner[1][1]  # c (d x) = (c d) x
+            sign = 1 if c > 0 else -1
+            return (sign, b) if c * sign == 1.0 else (sign, self._node("mul", ("c", c * sign), b))
+        if a[0] == "c":  # c ± b
+            c = sa * a[1]
+            inner = self.ops[b[1]] if b[0] == "n" and sb == 1 else None
+            if inner is not None and inner[0] == "add" and inner[1][0][0] == "c":
+                c, b = c + inner[1][0][1], inner[1][1]  # c + (d + x) = (c + d) + x
+            return 1, self._node("add" if sb == 1 else "sub", ("c", c), b)
+        if sa == sb:
+            return sa, self._node("add", a, b)
+        return (1, self._node("sub", a, b)) if sa == 1 else (1, self._node("sub", b, a))
 
+    def _node(self, op, *args):
+        if op in ("add", "mul"):  # a constant first, then the rest in a fixed order
+            args = tuple(sorted(args, key=lambda r: (r[0] != "c", r[0], str(r[1]))))
+        key = (op, *args)
+        found = self._index.get(key)
+        if found is None:
+            i = len(self.ops)
+            self.ops.append((op, args))
+            found = self._index[key] = ("n", i)
+            if all(a[0] == "c" or (a[0] == "v" and a[1][0] == "p") or
+                   (a[0] == "n" and a[1] in self.fixed) for a in args):
+                self.fixed.add(i)
+        return found
+
+    def _last_uses(self, order):
+        """node -> the position in `order` of the last operation that reads it (len(order)
+        for the outputs, which stay)."""
+        position = {i: k for k, i in enumerate(order)}
+        last = {}
+        for i in order:
+            for a in self.ops[i][1]:
+                if a[0] == "n":
+                    last[a[1]] = position[i]
+        for _, r in self.outputs:
+            if r[0] == "n":
+                last[r[1]] = len(order)
+        return last
+
+    _SYMBOLS = {"add": "+", "sub": "-", "mul": "*"}
+
+    def _expression(self, op, args, text):
+        if op in self._SYMBOLS:
+            return f"{text(args[0])} {self._SYMBOLS[op]} {text(args[1])}"
+        return f"{op}({text(args[0])})"
+
+    def _prologue(self, names):
+        """Lines computing the parameter-only operations k<i> once (module level)."""
         lines = []
-        for i, (op, a) in enumerate(self.ops):
-            if not needed[i] or op == "var":
-                continue
-            if op == "add":
-                text = f"{ref(a[0])} + {ref(a[1])}"
-            elif op == "mul":
-                text = f"{ref(a[0])} * {ref(a[1])}"
-            elif op == "neg":
-                text = f"-{ref(a[0])}"
+        for i in sorted(self.fixed & self.live):
+            names[i] = f"k{i}"
+        for i in sorted(self.fixed & self.live):
+            op, args = self.ops[i]
+            lines.append(f"k{i} = {self._expression(op, args, lambda r: _ref(r, names))}")
+        return lines
+
+    def scalar(self, indent="    "):
+        """(prologue, body lines, output expressions) in plain Python: one operation a line,
+        a few names reused as their values die (a float freed at once goes back to
+        CPython's free list: keeping every temporary alive costs twice the time)."""
+        names = {}
+        prologue = self._prologue(names)
+        order = [i for i in range(len(self.ops)) if i in self.live and i not in self.fixed]
+        last = self._last_uses(order)
+        free, lines, count = [], [], 0
+        for k, i in enumerate(order):
+            op, args = self.ops[i]
+            expr = self._expression(op, args, lambda r: _ref(r, names))
+            for a in set(args):  # operands read for the last time: their names are free
+                if a[0] == "n" and a[1] not in self.fixed and last[a[1]] == k:
+                    free.append(names[a[1]])
+            if free:
+                names[i] = free.pop()
             else:
-                text = f"{op}({ref(a[0])})"
-            lines.append(f"    t{i} = {text}")
-        head = f"def {name}({', '.join(args)}, p):"
-        unpack = [f"    {', '.join(f'p{k}' for k in range(self.parameters))}, = p"] \
-            if self.parameters else []
-        return "\n".join([head, *unpack, *lines,
-                          f"    return [{', '.join(ref(x) for x in outputs)}]"]) + "\n"
+                names[i], count = f"x{count}", count + 1
+            lines.append(f"{indent}{names[i]} = {expr}")
+        outputs = [_signed(s, r, names) for s, r in self.outputs]
+        return prologue, lines, outputs
+
+    def arrays(self, indent="    "):
+        """(prologue, body lines, number of buffers) in numpy: every operation writes into a
+        buffer (a ufunc's out), the buffers s0, s1, ... reused as values die, the outputs
+        computed into o0, o1, ...; the sine and cosine of an angle come from one tangent of
+        its half (a tenth of the cost of numpy's cos and sin), w a buffer for that."""
+        names = {}
+        prologue = self._prologue(names)
+        order, placed, pairs = [], set(), {}
+        for i in sorted(self.live - self.fixed):
+            if self.ops[i][0] in ("cos", "sin"):
+                pairs.setdefault(self.ops[i][1], []).append(i)
+        for i in sorted(self.live - self.fixed):
+            if i not in placed:
+                group = pairs.get(self.ops[i][1], [i]) if self.ops[i][0] in ("cos", "sin") \
+                    else [i]
+                order += group
+                placed.update(group)
+        last = self._last_uses(order)
+        outputs = {}
+        for k, (s, r) in enumerate(self.outputs):
+            if s == 1 and r[0] == "n" and r[1] not in self.fixed and r[1] not in outputs:
+                outputs[r[1]] = f"o{k}"
+        free, lines, count, k = [], [], 0, 0
+        while k < len(order):
+            i = order[k]
+            op, args = self.ops[i]
+            group = [j for j in order[k:k + 2] if self.ops[j][1] == args] \
+                if op in ("cos", "sin") else [i]
+            done = k + len(group) - 1
+            for a in set(args):
+                if a[0] == "n" and a[1] not in self.fixed and last[a[1]] == done \
+                        and a[1] not in outputs:
+                    free.append(names[a[1]])
+            for j in group:
+                if j in outputs:
+                    names[j] = outputs[j]
+                elif free:
+                    names[j] = free.pop()
+                else:
+                    names[j], count = f"s{count}", count + 1
+            x = _ref(args[0], names)
+            if op in self._SYMBOLS:
+                ufunc = {"add": "add", "sub": "subtract", "mul": "multiply"}[op]
+                lines.append(f"{indent}{ufunc}({x}, {_ref(args[1], names)}, {names[i]})")
+            else:  # u = tan(x/2): sin x = 2u/(1 + u²), cos x = 2/(1 + u²) - 1
+                by = {self.ops[j][0]: names[j] for j in group}
+                c, s = by.get("cos"), by.get("sin")
+                u, r = (s, c) if c and s else (c, c) if c else ("w", s)
+                lines += [f"{indent}multiply({x}, 0.5, {u})", f"{indent}tan({u}, {u})",
+                          f"{indent}multiply({u}, {u}, {r})", f"{indent}add({r}, 1.0, {r})",
+                          f"{indent}divide(2.0, {r}, {r})"]
+                if s:
+                    lines.append(f"{indent}multiply({u}, {r}, {s})")
+                if c:
+                    lines.append(f"{indent}subtract({c}, 1.0, {c})")
+            k += len(group)
+        for k, (s, r) in enumerate(self.outputs):
+            target = f"o{k}"
+            if r[0] == "n" and outputs.get(r[1]) == target:
+                continue
+            if s == 1:
+                lines.append(f"{indent}copyto({target}, {_ref(r, names)})")
+            else:
+                lines.append(f"{indent}negative({_ref(r, names)}, {target})")
+        return prologue, lines, count
+
+
+def _ref(r, names):
+    """An operand of a _Program as code: a number, a name, or the name of its value."""
+    return repr(r[1]) if r[0] == "c" else r[1] if r[0] == "v" else names[r[1]]
+
+
+def _signed(s, r, names):
+    if r[0] == "c":
+        return repr(s * r[1] + 0.0)
+    return _ref(r, names) if s == 1 else f"-{_ref(r, names)}"
+
+
+# what generated one-state code raises where it is not given one state of plain floats, or
+# where the numbers leave a function's domain (a Cholesky factor of a singular M): then the
+# general path answers, or says what is wrong
+_NOT_ONE = (_NotPlain, TypeError, ValueError, ArithmeticError)
+
+_BLOCK = 8192  # samples per block of a batch: the buffers stay in cache
+_BIG = 1e300  # a time t with -_BIG < t < _BIG is finite (and an int in it converts to float)
+_TIMES = frozenset({float, int, np.float64})  # a time t the one-state code takes as it is
+_array, _fromiter = np.array, np.fromiter  # looked up once: one state takes microseconds
+
+# the names generated code calls: math on plain floats (and on the parameters, in the
+# prologues of the array code), numpy's ufuncs writing into buffers in the array code
+_GENERATED_NAMES = {"cos": math.cos, "sin": math.sin, "sqrt": math.sqrt, "ndarray": np.ndarray,
+                    "NotPlain": _NotPlain, "add": np.add, "subtract": np.subtract,
+                    "multiply": np.multiply, "divide": np.divide, "tan": np.tan,
+                    "negative": np.negative, "copyto": np.copyto}
 
 
 class _ArmCode:
     """Generated code of one arm's recursions: the Newton–Euler sweeps recorded on a _Tape
-    with the joint values, rates and parameters as names, printed as plain Python. The same
-    source runs on floats (math) and on arrays (numpy), the parameters p0, p1, ... passed
-    in, so new parameter values cost no generation. Each function is made on first use:
-    "tau" (inverse dynamics), "Mh" (M, then C q̇ + G), "G" and "E" (the energy)."""
+    with the joint values, rates and parameters as names, rewritten as a _Program and
+    printed three ways: plain Python on floats ("raw"), the same for one state given by a
+    user, read and checked as it is unpacked ("one"), and numpy on blocks of samples, each
+    operation into a buffer ("arrays"). The parameters are the globals p0, p1, ... of the
+    scope a model executes the code in (bind), so new parameter values cost no generation;
+    what depends on them alone is computed there, once. Programs: "tau" (inverse dynamics),
+    "M", "h" (C q̇ + G), "Mh" (both: forward dynamics), "G" and "E" (the energy); and
+    "rhs", q̈ from "Mh" by an unrolled Cholesky factorization, for the integrator and for
+    forward_dynamics on one state. Each is made on first use."""
+
+    _INPUTS = {"tau": "qva", "M": "q", "h": "qv", "Mh": "qv", "G": "q", "E": "qv"}
 
     def __init__(self, arm):
         self.arm, self.n = arm, arm.n
-        self._sources, self._functions = {}, {}
+        self._programs, self._codes = {}, {}
 
-    def source(self, name):
-        if name not in self._sources:
+    def program(self, name):
+        if name not in self._programs:
             n, tape = self.n, _Tape()
-            tape.parameters = len(self.arm.parameters)
             chain = _NumericChain(self.arm, tape=tape)
             q, v, a = ([tape.var(f"{x}{k}") for k in range(n)] for x in "qva")
             zeros = [0] * n
             if name == "tau":
-                args, outputs = (q, v, a), chain.torques(q, v, a, tape.cos, tape.sin)
-            elif name == "Mh":
-                cols = chain.mass_matrix_columns(q, tape.cos, tape.sin)
-                mass = [cols[max(i, j)][min(i, j)] for i in range(n) for j in range(n)]
-                args = (q, v)
-                outputs = mass + chain.torques(q, v, zeros, tape.cos, tape.sin)
+                outputs = chain.torques(q, v, a, tape.cos, tape.sin)
             elif name == "G":
-                args, outputs = (q,), chain.torques(q, zeros, zeros, tape.cos, tape.sin)
+                outputs = chain.torques(q, zeros, zeros, tape.cos, tape.sin)
+            elif name == "h":
+                outputs = chain.torques(q, v, zeros, tape.cos, tape.sin)
+            elif name in ("M", "Mh"):
+                outputs = [x for row in chain.mass_matrix(q, tape.cos, tape.sin) for x in row]
+                if name == "Mh":
+                    outputs += chain.torques(q, v, zeros, tape.cos, tape.sin)
             elif name == "E":
-                args, outputs = (q, v), [chain.energy(q, v, tape.cos, tape.sin)]
+                outputs = [chain.energy(q, v, tape.cos, tape.sin)]
             else:
                 raise KeyError(name)
-            names = [f"{x}{k}" for x, group in zip("qva", args) for k in range(len(group))]
-            self._sources[name] = tape.source(name, names, list(outputs))
-        return self._sources[name]
+            self._programs[name] = _Program(tape, list(outputs))
+        return self._programs[name]
 
-    def function(self, name, module):
-        """The generated function `name` for `module` (math for floats, numpy for arrays)."""
-        key = (name, module.__name__)
-        if key not in self._functions:
-            scope = {"cos": module.cos, "sin": module.sin}
-            exec(compile(self.source(name), f"<{name} of {self.arm.name}>", "exec"), scope)
-            self._functions[key] = scope[name]
-        return self._functions[key]
+    def _names(self, name):
+        return [f"{x}{k}" for x in self._INPUTS[name] for k in range(self.n)]
+
+    def source(self, name, kind="raw"):
+        """The generated Python source of program `name`, printed as `kind`."""
+        if kind == "rhs":
+            return self._rhs_source()
+        program = self.program(name)
+        names = self._names(name)
+        if kind == "arrays":
+            prologue, body, count = program.arrays()
+            head = [f"def {name}(s, o, w, {', '.join(names)}):"]
+            if count:
+                head.append(f"    {', '.join(f's{i}' for i in range(count))}, = s")
+            head.append(f"    {', '.join(f'o{i}' for i in range(len(program.outputs)))}, = o")
+            return "\n".join([*prologue, f"BUFFERS = {count}", *head, *body]) + "\n"
+        prologue, body, outputs = program.scalar()
+        if kind == "raw":
+            head = [f"def {name}({', '.join(names)}):"]
+        elif kind == "one":  # one state as a user gives it: read and checked
+            groups = {x: [f"{x}{k}" for k in range(self.n)] for x in self._INPUTS[name]}
+            head = [f"def {name}(time, {', '.join(groups)}):"]
+            for x, group in groups.items():
+                head += _read_state(x, group)
+            head += _check_plain(names)
+        else:
+            raise KeyError(kind)
+        if kind == "one" and name == "E":
+            result = outputs[0]
+        else:
+            result = f"[{', '.join(outputs)}]"
+        return "\n".join([*prologue, *head, *body, f"    return {result}"]) + "\n"
+
+    def _rhs_source(self):
+        """rhs(time, y, tau=None), the integrator's (q̇, q̈), and accelerations(time, q, v,
+        tau=None), forward dynamics of one state read and checked: q̈ = M⁻¹ (τ - h) from the
+        "Mh" program, M solved by _solve_lines. The same body twice, no call between."""
+        n, program = self.n, self.program("Mh")
+        prologue, body, outputs = program.scalar()
+        q, v = self._names("Mh")[:n], self._names("Mh")[n:]
+        torques = [f"tau{i}" for i in range(n)]
+
+        def m(i, j):
+            return f"({outputs[min(i, j) * n + max(i, j)]})"
+
+        def b(i):
+            return f"b{i}"
+
+        h = [f"({x})" for x in outputs[n * n:]]
+        unforced = [f"        b{i} = -{h[i]}" for i in range(n)]
+        solve = _solve_lines(n, m, b, "qdd")
+        accelerations = [f"qdd{i}" for i in range(n)]
+        rhs = ["def rhs(time, y, tau=None):", f"    {', '.join(q + v)}, = y.tolist()", *body,
+               "    if tau is None:", *unforced, "    else:",
+               "        if tau.__class__ is ndarray:", "            tau = tau.tolist()",
+               f"        {', '.join(torques)}, = tau",
+               *(f"        b{i} = tau{i} - {h[i]}" for i in range(n)), *solve,
+               f"    return [{', '.join(v + accelerations)}]"]
+        one = ["def accelerations(time, q, v, tau=None):", *_read_state("q", q),
+               *_read_state("v", v), *_check_plain(q + v), *body,
+               "    if tau is None:", *unforced, "    else:",
+               *_read_state("tau", torques, " " * 8), *_check_plain(torques, " " * 8),
+               *(f"        b{i} = tau{i} - {h[i]}" for i in range(n)), *solve,
+               f"    return [{', '.join(accelerations)}]"]
+        return "\n".join([*prologue, *rhs, *one]) + "\n"
+
+    def code(self, name, kind="raw"):
+        """The compiled source (made once per arm, shared by its models)."""
+        key = (name, kind)
+        if key not in self._codes:
+            self._codes[key] = compile(self.source(name, kind),
+                                       f"<{name} of {self.arm.name}, {kind}>", "exec")
+        return self._codes[key]
+
+    def bind(self, name, kind, params):
+        """The namespace of the generated code, executed with the parameters `params` (in
+        the arm's order) as p0, p1, ...: its functions, and what the parameters fold into."""
+        scope = dict(_GENERATED_NAMES)
+        scope.update({f"p{k}": value for k, value in enumerate(params)})
+        exec(self.code(name, kind), scope)
+        return scope
 
 
 # -- pictures: the arm in 3-D, its motion, an explorer -----------------------------------------
