@@ -2741,8 +2741,8 @@ def _draw_arm_on(ax, info, frames=True, labels=True, coms=True):
             (line,) = ax.plot(*np.array([p - 2 * half, p + 2 * half]).T, "s--",
                               color="tab:purple", lw=2, ms=7)
         joint_lines.append(line)
-        if labels:
-            ax.text(*(p - 1.6 * half), f"J{k + 1}", fontsize=8, color="0.2")
+        if labels:  # the joint's coordinate (it turns about or slides along the bar drawn)
+            ax.text(*(p - 1.6 * half), f"$q_{{{k + 1}}}$", fontsize=9, color="0.2")
     frame_lines = []
     if frames:
         for i, (o, R) in enumerate(zip(origins, axes)):
@@ -2755,6 +2755,11 @@ def _draw_arm_on(ax, info, frames=True, labels=True, coms=True):
     com_line = None
     if coms:
         (com_line,) = ax.plot(*info["coms"].T, "o", color="black", ms=5, mfc="gold")
+        # the centre of mass of link i, where c_i (in frame i) points; a six-axis arm's
+        # wrist has three in one spot, and their labels would only cover each other
+        if labels and len(info["coms"]) <= 3:
+            for i, c in enumerate(info["coms"]):
+                ax.text(*c, f" $c_{{{i + 1}}}$", fontsize=9, color="0.15")
     ax.plot([0], [0], [0], "ks", ms=8, zorder=3)  # the fixed base
     return {"links": links, "joints": joint_lines, "frames": frame_lines, "coms": com_line}
 
