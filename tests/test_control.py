@@ -62,7 +62,7 @@ def test_exact_model_error_follows_the_linear_error_dynamics(arm, ref):
 
 def test_a_friction_model_is_compensated_too(ref):
     rough = rd.models.planar_arm(2, friction="viscous")
-    p = P2 | dict(d1=0.5, d2=0.3)
+    p = P2 | dict(c1=0.5, c2=0.3)
     tau = control.computed_torque(rough, ref, KP, KD, params=p)
     tr = rd.simulate(rough, [-1.15, 0.27], [0, 0], (0, 1.5), params=p, tau=tau)
     e, _ = control.tracking_error(tr, ref)

@@ -28,13 +28,13 @@ from robodyn.plotting import diagram
 
 # -- the course's notation, written out independently of the library ----------------------
 GREEK = {"theta": r"\theta", "phi": r"\varphi", "ell": r"\ell", "lambda": r"\lambda",
-         "tau": r"\tau", "Psi": r"\Psi", "eta": r"\eta"}
+         "tau": r"\tau", "Psi": r"\Psi", "eta": r"\eta", "omega": r"\omega"}
 
 
 def course_symbol(name):
     """The mathtext symbol a sympy name is written as on the course pages (book/notation)."""
-    if name.startswith("Fc"):             # Coulomb friction of joint i: F_{c,i}
-        return f"F_c,{name[2:]}"
+    if name.startswith("tau_C"):          # Coulomb friction of joint i: \tau_{C,i}
+        return rf"\tau_C,{name[5:]}"
     if name in ("Fx", "Fy"):              # the components of the tip force
         return f"F_{name[1]}"
     if "_" in name:                       # m_p
@@ -56,11 +56,11 @@ def math_symbols(text):
 
 def test_math_symbols_reads_subscripts_and_commands():
     assert math_symbols(r"$m_1,\ I_1$ and $\theta_{2}$") == {"m_1", "I_1", r"\theta_2"}
-    assert math_symbols(r"Coulomb $F_{c,1}$") == {"F_c,1"}
+    assert math_symbols(r"Coulomb $\tau_{C,1}$") == {r"\tau_C,1"}
     assert math_symbols(r"$\Psi^{\mathsf{T}}\lambda = 2\lambda\,(x,\ y)$") == \
         {r"\Psi", r"\lambda", "x", "y"}
     assert math_symbols("no math here") == set()
-    assert course_symbol("phi1") == r"\varphi_1" and course_symbol("Fc2") == "F_c,2"
+    assert course_symbol("phi1") == r"\varphi_1" and course_symbol("tau_C2") == r"\tau_C,2"
     assert course_symbol("theta") == r"\theta" and course_symbol("l0") == "l_0"
 
 

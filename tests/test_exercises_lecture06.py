@@ -93,9 +93,9 @@ def test_absolute_angle_friction_is_the_relative_one_transformed():
     """θ = A φ (θ1 = φ1, θ2 = φ2 - φ1), so the generalized force transforms as Q_φ = Aᵀ Q_θ."""
     rough = rd.models.planar_arm(2, friction="both", epsilon=0)       # exact sgn
     par = rough.parameters
-    # the library's names of its friction parameters, mapped to the course's
+    # the library's friction parameters as the course's symbols (whatever their assumptions)
     Q_theta = sp.Matrix(rough.forces).xreplace({par[k]: v for k, v in
-                                                zip(("d1", "d2", "Fc1", "Fc2"),
+                                                zip(("c1", "c2", "tau_C1", "tau_C2"),
                                                     (c1, c2, tau_C1, tau_C2))})
     Q_theta = Q_theta.replace(sp.sign, lambda x: sp.tanh(x / eps))     # the smoothed law
     A = sp.Matrix([[1, 0], [-1, 1]])

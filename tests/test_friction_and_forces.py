@@ -12,7 +12,7 @@ import sympy as sp
 import robodyn as rd
 
 P2 = dict(m1=1.3, l1=0.9, r1=0.35, I1=0.07, m2=0.8, l2=0.7, r2=0.41, I2=0.03, g=9.81)
-FRICTION = dict(d1=0.4, d2=0.25, Fc1=0.6, Fc2=0.3)
+FRICTION = dict(c1=0.4, c2=0.25, tau_C1=0.6, tau_C2=0.3)
 
 
 def tip(q, lengths):
@@ -26,7 +26,7 @@ def test_the_default_arm_is_unchanged():
     assert list(arm.parameters) == ["m1", "l1", "r1", "I1", "m2", "l2", "r2", "I2", "g"]
     assert arm.forces == sp.zeros(2, 1)
     rough = rd.models.planar_arm(2, friction="both", tip_force=True)
-    assert list(rough.parameters) == [*arm.parameters, "d1", "d2", "Fc1", "Fc2", "Fx", "Fy"]
+    assert list(rough.parameters) == [*arm.parameters, "c1", "c2", "tau_C1", "tau_C2", "Fx", "Fy"]
     assert rough.mass_matrix == arm.mass_matrix
     assert rough.coriolis_matrix == arm.coriolis_matrix
     assert rough.gravity_vector == arm.gravity_vector
@@ -35,7 +35,7 @@ def test_the_default_arm_is_unchanged():
 @pytest.mark.parametrize("kind", ["viscous", "coulomb", "both"])
 def test_friction_never_adds_energy_and_takes_exactly_its_work(kind):
     arm = rd.models.planar_arm(2, friction=kind, epsilon=0.05)
-    keys = {"viscous": ["d1", "d2"], "coulomb": ["Fc1", "Fc2"], "both": list(FRICTION)}[kind]
+    keys = {"viscous": ["c1", "c2"], "coulomb": ["tau_C1", "tau_C2"], "both": list(FRICTION)}[kind]
     p = P2 | {k: FRICTION[k] for k in keys}
     t = np.linspace(0, 2, 4001)
     tr = rd.simulate(arm, [0.3, -0.8], [2.0, -3.0], (0, 2), params=p, t_eval=t)
@@ -43,8 +43,8 @@ def test_friction_never_adds_energy_and_takes_exactly_its_work(kind):
     assert np.all(np.diff(tr.energy) <= 1e-9 * scale)          # never increases
     assert tr.energy[0] - tr.energy[-1] > 0.1 * scale            # and friction does act
     # where the energy went: the work of friction, -∫ Q·q̇ dt, integrated here independently
-    d = np.array([p.get("d1", 0.0), p.get("d2", 0.0)])
-    fc = np.array([p.get("Fc1", 0.0), p.get("Fc2", 0.0)])
+    d = np.array([p.get("c1", 0.0), p.get("c2", 0.0)])
+    fc = np.array([p.get("tau_C1", 0.0), p.get("tau_C2", 0.0)])
     heat = np.sum(d * tr.qd ** 2 + fc * tr.qd * np.tanh(tr.qd / 0.05), axis=1)
     lost = np.concatenate([[0], np.cumsum((heat[1:] + heat[:-1]) / 2 * np.diff(t))])
     np.testing.assert_allclose(tr.energy[0] - tr.energy, lost, atol=2e-5 * scale)
@@ -53,10 +53,10 @@ def test_friction_never_adds_energy_and_takes_exactly_its_work(kind):
 def test_coulomb_friction_is_smoothed_by_epsilon_and_exact_at_zero():
     w = rd.models.planar_arm(1, friction="coulomb", epsilon=0).forces[0]
     thd = rd.dynamicsymbols("theta1").diff(rd.t)
-    assert w == -sp.Symbol("Fc1", nonnegative=True) * sp.sign(thd)
+    assert w == -sp.Symbol("tau_C1", nonnegative=True) * sp.sign(thd)
     for eps in (0.1, 0.001):
         num = rd.models.planar_arm(1, friction="coulomb", epsilon=eps).numeric(
-            dict(m1=1, l1=1, r1=0.5, I1=0.1, g=9.81, Fc1=2.0))
+            dict(m1=1, l1=1, r1=0.5, I1=0.1, g=9.81, tau_C1=2.0))
         rates = np.array([[-1.0], [-0.05], [0.0], [0.05], [1.0]])
         Q = num.generalized_forces(np.zeros((5, 1)), rates)[:, 0]
         np.testing.assert_allclose(Q, -2.0 * np.tanh(rates[:, 0] / eps), rtol=1e-12)

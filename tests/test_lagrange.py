@@ -40,7 +40,7 @@ def mechanics_spring_mass(system, damping, forcing):
     if damping:
         force += -p["c"] * x.diff(t)
     if forcing:
-        force += p["F0"] * sp.cos(p["w"] * t)
+        force += p["F0"] * sp.cos(p["omega"] * t)
     forcelist = [(P, force * N.x)] if force != 0 else None
     return me.LagrangesMethod(me.Lagrangian(N, body), [x], forcelist=forcelist, frame=N)
 
@@ -101,7 +101,7 @@ def test_sign_convention():
     """Both sides use d/dt dL/dqdot - dL/dq - Q: m x'' + k x - F0 cos(w t) by hand."""
     sm = rd.models.spring_mass(forcing=True)
     p, x = sm.parameters, sm.coordinates[0]
-    by_hand = p["m"] * x.diff(t, 2) + p["k"] * x - p["F0"] * sp.cos(p["w"] * t)
+    by_hand = p["m"] * x.diff(t, 2) + p["k"] * x - p["F0"] * sp.cos(p["omega"] * t)
     lm_eom = mechanics_spring_mass(sm, False, True).form_lagranges_equations()
     assert sp.expand(lm_eom[0] - by_hand) == 0
     assert sp.expand(sm.equations_of_motion[0] - by_hand) == 0

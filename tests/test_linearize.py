@@ -104,7 +104,7 @@ def sympy_linearizer():
     q = me.dynamicsymbols("q1:3")
     qd = [a.diff(t) for a in q]
     tau = me.dynamicsymbols("tau1:3")
-    m1, m2, l1, l2, r1, r2, I1, I2, g, d1, d2 = sp.symbols("m1 m2 l1 l2 r1 r2 I1 I2 g d1 d2")
+    m1, m2, l1, l2, r1, r2, I1, I2, g, c1, c2 = sp.symbols("m1 m2 l1 l2 r1 r2 I1 I2 g c1 c2")
     N = me.ReferenceFrame("N")
     A = N.orientnew("A", "Axis", (q[0], N.z))
     B = A.orientnew("B", "Axis", (q[1], A.z))
@@ -120,7 +120,7 @@ def sympy_linearizer():
     link2 = me.RigidBody("L2", C2, B, m2, (me.inertia(B, 0, 0, I2), C2))
     # each joint's motor torque and viscous friction act on the link it drives and, reversed,
     # on the link before it
-    joint1, joint2 = tau[0] - d1 * qd[0], tau[1] - d2 * qd[1]
+    joint1, joint2 = tau[0] - c1 * qd[0], tau[1] - c2 * qd[1]
     loads = [(C1, -m1 * g * N.y), (C2, -m2 * g * N.y), (A, (joint1 - joint2) * N.z),
              (B, joint2 * N.z)]
     lm = me.LagrangesMethod(me.Lagrangian(N, link1, link2), q, forcelist=loads, frame=N)
@@ -132,7 +132,7 @@ def sympy_linearizer():
 def test_2r_arm_agrees_with_sympys_linearizer(sympy_linearizer, q_eq):
     """About the hanging equilibrium (τ = 0) and a posture held by τ = G(q)."""
     lin, q, qd, tau = sympy_linearizer
-    p = {**ARM, "d1": 0.3, "d2": 0.15}
+    p = {**ARM, "c1": 0.3, "c2": 0.15}
     arm = rd.models.planar_arm(2, friction="viscous")
     hold = arm.numeric(p).gravity_vector(q_eq)
     op = {**dict(zip(q, q_eq)), **dict.fromkeys(qd, 0), **{v.diff(t): 0 for v in qd},
@@ -312,7 +312,7 @@ def test_a_singular_mass_matrix_is_refused():
 
 def test_non_smooth_or_time_varying_forces_are_refused():
     arm = rd.models.planar_arm(2, friction="coulomb", epsilon=0)
-    p = {**ARM, "Fc1": 0.1, "Fc2": 0.1}
+    p = {**ARM, "tau_C1": 0.1, "tau_C2": 0.1}
     with pytest.raises(ValueError, match=r"^forces\[0\] of the planar 2-link arm with Coulomb "
                                          r"friction has no derivative in the velocities"):
         arm.linearize([-np.pi / 2, 0.0], p)
@@ -323,8 +323,8 @@ def test_non_smooth_or_time_varying_forces_are_refused():
     assert np.all(np.isfinite(A))
     forced = rd.models.spring_mass(forcing=True)
     with pytest.raises(ValueError, match=r"depend on time t explicitly"):
-        forced.linearize([0.0], {"m": 1, "k": 1, "F0": 1, "w": 2})
-    A, _ = forced.linearize([0.0], {"m": 1, "k": 4, "F0": 0, "w": 2})  # no force: fine
+        forced.linearize([0.0], {"m": 1, "k": 1, "F0": 1, "omega": 2})
+    A, _ = forced.linearize([0.0], {"m": 1, "k": 4, "F0": 0, "omega": 2})  # no force: fine
     assert_allclose(A, [[0, 1], [-4, 0]])
 
 

@@ -43,7 +43,7 @@ def test_spring_mass_damped():
 
 def test_spring_mass_forced():
     sm = rd.models.spring_mass(forcing=True)
-    m, k, F0, w = symbols_of(sm, "m k F0 w")
+    m, k, F0, w = symbols_of(sm, "m k F0 omega")
     x = rd.dynamicsymbols("x")
     assert is_zero(sm.equations_of_motion[0]
                    - (m * x.diff(t, 2) + k * x - F0 * sp.cos(w * t)))
@@ -51,7 +51,7 @@ def test_spring_mass_forced():
 
 def test_spring_mass_damped_and_forced():
     sm = rd.models.spring_mass(damping=True, forcing=True)
-    m, k, c, F0, w = symbols_of(sm, "m k c F0 w")
+    m, k, c, F0, w = symbols_of(sm, "m k c F0 omega")
     x = rd.dynamicsymbols("x")
     assert is_zero(sm.equations_of_motion[0]
                    - (m * x.diff(t, 2) + c * x.diff(t) + k * x - F0 * sp.cos(w * t)))
@@ -115,7 +115,7 @@ def test_small_angle_frequency():
 def test_parameter_assumptions_allow_the_physical_values():
     """Masses, lengths and g are positive; damping may be zero; the force amplitude any sign."""
     p = rd.models.spring_mass(damping=True, forcing=True).parameters
-    assert p["m"].is_positive and p["k"].is_positive and p["w"].is_positive
+    assert p["m"].is_positive and p["k"].is_positive and p["omega"].is_positive
     assert p["c"].is_nonnegative and not p["c"].is_positive
     assert p["F0"].is_real and p["F0"].is_positive is None
 

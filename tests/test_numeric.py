@@ -79,16 +79,16 @@ def test_arm_against_closed_forms(arm_num, arm_params, rng):
 
 
 def test_time_dependent_force(rng):
-    p = {"m": 2.0, "k": 3.0, "F0": -1.5, "w": 2.5}
+    p = {"m": 2.0, "k": 3.0, "F0": -1.5, "omega": 2.5}
     num = rd.models.spring_mass(forcing=True).numeric(p)
     times = rng.uniform(0, 10, N)
     x, v, a = states(rng, 1)
-    expected = p["F0"] * np.cos(p["w"] * times)
+    expected = p["F0"] * np.cos(p["omega"] * times)
     assert_allclose(num.generalized_forces(x, v, t=times)[:, 0], expected, rtol=1e-13)
     tau = num.inverse_dynamics(x, v, a, t=times)[:, 0]
     assert_allclose(tau, p["m"] * a[:, 0] + p["k"] * x[:, 0] - expected, rtol=1e-12)
     assert_allclose(num.inverse_dynamics([0.0], [0.0], [0.0], t=0.4),
-                    [-p["F0"] * np.cos(p["w"] * 0.4)], rtol=1e-14)
+                    [-p["F0"] * np.cos(p["omega"] * 0.4)], rtol=1e-14)
 
 
 # -- batches --------------------------------------------------------------------------
@@ -204,7 +204,7 @@ def test_bind_parameters_order_and_nonnegative_zero():
     assert list(bind_parameters(sm, {"c": 0, "k": 1, "m": 2})) == ["m", "k", "c"]
     assert bind_parameters(sm, {"c": 0, "k": 1, "m": 2})["c"] == 0.0
     free = rd.models.spring_mass(forcing=True)
-    assert bind_parameters(free, {"m": 1, "k": 1, "F0": -2, "w": 1})["F0"] == -2.0
+    assert bind_parameters(free, {"m": 1, "k": 1, "F0": -2, "omega": 1})["F0"] == -2.0
 
 
 def test_system_without_parameters():

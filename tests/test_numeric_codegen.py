@@ -59,7 +59,7 @@ def test_batched_inverse_dynamics_over_several_blocks_equals_plain():
 
 def test_time_dependent_forces_per_block():
     sm = rd.models.spring_mass(forcing=True)
-    num = sm.numeric({"m": 1.0, "k": 2.0, "F0": 0.5, "w": 3.0})
+    num = sm.numeric({"m": 1.0, "k": 2.0, "F0": 0.5, "omega": 3.0})
     t = np.linspace(0, 10, 9000)
     x = np.zeros((9000, 1))
     tau = num.inverse_dynamics(x, x, x, t=t)

@@ -40,7 +40,7 @@ def systems():
     out.append(("damped pendulum", rd.models.pendulum(damping=True).numeric(
         {"m": 0.8, "l": 1.3, "g": 9.81, "c": 0.25}), 0.0))
     out.append(("forced spring (Q holds t)", rd.models.spring_mass(forcing=True).numeric(
-        {"m": 1.5, "k": 2.0, "F0": 0.7, "w": 3.0}), 0.9))
+        {"m": 1.5, "k": 2.0, "F0": 0.7, "omega": 3.0}), 0.9))
     a, w = sp.symbols("a Omega", positive=True)
     shaken = rd.models.pendulum(support=(a * sp.cos(w * rd.t), a * sp.sin(w * rd.t)))
     out.append(("pendulum on a moving support (T and V hold t)", shaken.numeric(

@@ -45,30 +45,30 @@ def test_damped_spring_mass_exact_solution():
 def forced_exact(p, x0, tt):
     """x'' + w0^2 x = (F0/m) cos(w t), x(0) = x0, x'(0) = 0, off resonance."""
     w0 = np.sqrt(p["k"] / p["m"])
-    A = p["F0"] / (p["m"] * (w0 ** 2 - p["w"] ** 2))
-    return (x0 - A) * np.cos(w0 * tt) + A * np.cos(p["w"] * tt)
+    A = p["F0"] / (p["m"] * (w0 ** 2 - p["omega"] ** 2))
+    return (x0 - A) * np.cos(w0 * tt) + A * np.cos(p["omega"] * tt)
 
 
 def test_forced_spring_mass_exact_solution():
-    p = {"m": 1.5, "k": 6.0, "F0": 0.8, "w": 1.3}
+    p = {"m": 1.5, "k": 6.0, "F0": 0.8, "omega": 1.3}
     tr = rd.simulate(rd.models.spring_mass(forcing=True), [0.2], [0.0], (0, 10), params=p)
     assert_allclose(tr.q[:, 0], forced_exact(p, 0.2, tr.t), rtol=0, atol=1e-8)
 
 
 def test_tau_function_drives_the_system():
     """The same harmonic force given as an actuator torque tau(t, q, qd)."""
-    p = {"m": 1.5, "k": 6.0, "F0": 0.8, "w": 1.3}
+    p = {"m": 1.5, "k": 6.0, "F0": 0.8, "omega": 1.3}
     calls = []
 
     def tau(time, q, qd):
         calls.append((np.shape(q), np.shape(qd)))
-        return [p["F0"] * np.cos(p["w"] * time)]
+        return [p["F0"] * np.cos(p["omega"] * time)]
 
     tr = rd.simulate(rd.models.spring_mass(), [0.2], [0.0], (0, 10),
                      params={"m": p["m"], "k": p["k"]}, tau=tau)
     assert_allclose(tr.q[:, 0], forced_exact(p, 0.2, tr.t), rtol=0, atol=1e-8)
     assert set(calls) == {((1,), (1,))}
-    assert_allclose(tr.tau[:, 0], p["F0"] * np.cos(p["w"] * tr.t), rtol=1e-14)
+    assert_allclose(tr.tau[:, 0], p["F0"] * np.cos(p["omega"] * tr.t), rtol=1e-14)
     # the recorded accelerations include the actuator: m x'' = tau - k x
     assert_allclose(tr.qdd[:, 0], (tr.tau[:, 0] - p["k"] * tr.q[:, 0]) / p["m"],
                     rtol=1e-12, atol=1e-12)

@@ -273,8 +273,9 @@ def _draw_spring_mass(c, damping=False, forcing=False):
         parts.append("a damper c beside the spring")
     if forcing:
         y_f = bottom + height / 2
-        c.force((left + width, y_f), (1.0, 0), _math(r"F_0\,\cos(w t)"), direction=(0, 1), dist=6)
-        parts.append("an applied force F0 cos(w t) pushing the cart to the right")
+        c.force((left + width, y_f), (1.0, 0), _math(r"F_0\,\cos(\omega t)"), direction=(0, 1),
+                dist=6)
+        parts.append("an applied force F0 cos(ω t) pushing the cart to the right")
     alt = ("Diagram of " + ", ".join(parts) + "; the coordinate x is the cart's displacement "
            "from the position where the spring is relaxed, positive to the right.")
     return alt
@@ -407,9 +408,9 @@ def _draw_planar_arm(c, n=2, friction=None, tip_force=False, torque=True):
     c.gravity((reach_x + 1.15, reach_y))
     notes = []
     if friction in ("viscous", "both"):
-        notes.append("viscous " + ", ".join(_math(f"d_{k}") for k in range(1, n + 1)))
+        notes.append("viscous " + ", ".join(_math(f"c_{k}") for k in range(1, n + 1)))
     if friction in ("coulomb", "both"):
-        notes.append("Coulomb " + ", ".join(_math(f"F_{{c,{k}}}") for k in range(1, n + 1)))
+        notes.append("Coulomb " + ", ".join(_math(f"\\tau_{{C,{k}}}") for k in range(1, n + 1)))
     if notes:
         c.note((0.5, -0.14), "joint friction: " + ";  ".join(notes), va="top")
     extras = []
@@ -420,8 +421,8 @@ def _draw_planar_arm(c, n=2, friction=None, tip_force=False, torque=True):
         extras.append("a force F = (Fx, Fy) applied at the tip")
     if friction:
         extras.append("friction at each joint ("
-                      + {"viscous": "viscous d_i", "coulomb": "Coulomb F_c,i",
-                         "both": "viscous d_i and Coulomb F_c,i"}[friction] + ")")
+                      + {"viscous": "viscous c_i", "coulomb": "Coulomb τ_C,i",
+                         "both": "viscous c_i and Coulomb τ_C,i"}[friction] + ")")
     if torque:
         extras.append("a motor torque τ_i at each joint, positive counter-clockwise")
     link_word = "link" if n == 1 else "links"

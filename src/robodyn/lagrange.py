@@ -112,7 +112,7 @@ class LagrangianSystem:
             possibly t.
         forces: the generalized non-conservative forces Q, one per coordinate
             (e.g. ``[-c*x.diff()]`` for viscous damping, or an applied force
-            ``F0*cos(w*t)``); ``None`` means none. The actuator torque τ is not
+            ``F0*cos(omega*t)``); ``None`` means none. The actuator torque τ is not
             part of Q: it is the input of simulation and the output of inverse
             dynamics.
         constraints: ``None``, or a list of constraints, each an expression that

@@ -54,7 +54,8 @@ def spring_mass(damping=False, forcing=False):
 
     Args:
         damping: add a viscous damper, generalized force -c ẋ.
-        forcing: add an applied harmonic force F0 cos(w t).
+        forcing: add an applied harmonic force F0 cos(ω t), the driving frequency ω the
+            parameter ``omega``.
 
     Example:
         >>> import robodyn as rd
@@ -72,7 +73,7 @@ def spring_mass(damping=False, forcing=False):
         params.append(c)
         force -= c * x.diff(t)
     if forcing:
-        F0, w = sp.Symbol("F0", real=True), sp.Symbol("w", positive=True)
+        F0, w = sp.Symbol("F0", real=True), sp.Symbol("omega", positive=True)  # ω
         params += [F0, w]
         force += F0 * sp.cos(w * t)
     name = "the damped spring-mass system" if damping else "the spring-mass system"
@@ -181,21 +182,21 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
 
     The default, ``planar_arm(n)``, is the ideal arm: no generalized forces.
     The options add the generalized force ψ = Jᵀ F - (joint friction), so that
-    M q̈ + C q̇ + G = τ + Q with Q = Jᵀ F - d q̇ - F_c s(q̇):
+    M q̈ + C q̇ + G = τ + Q with Q = Jᵀ F - c q̇ - τ_C s(q̇) (the course's notation):
 
     Args:
         n: the number of links.
-        friction: None (default), "viscous" (Q_i = -d_i θ̇_i, parameters d1..dn),
-            "coulomb" (Q_i = -F_c,i s(θ̇_i), parameters Fc1..Fcn) or "both".
+        friction: None (default), "viscous" (Q_i = -c_i θ̇_i, parameters c1..cn),
+            "coulomb" (Q_i = -τ_C,i s(θ̇_i), parameters tau_C1..tau_Cn) or "both".
             Each joint's friction acts on its own, relative, rate θ̇_i.
         epsilon: the smoothing of Coulomb friction, a rate in rad/s:
-            s(θ̇) = tanh(θ̇/ε). The true Coulomb law is F_c sign(θ̇), a jump at
+            s(θ̇) = tanh(θ̇/ε). The true Coulomb law is τ_C sign(θ̇), a jump at
             θ̇ = 0 that an ODE solver can only step across with tiny steps (and
             that chatters around zero speed); tanh is smooth and, like sign,
-            never adds energy (F_c θ̇ tanh(θ̇/ε) ≥ 0). The price: below about ε
-            the friction is weaker than F_c, so the model cannot hold a joint
+            never adds energy (τ_C θ̇ tanh(θ̇/ε) ≥ 0). The price: below about ε
+            the friction is weaker than τ_C, so the model cannot hold a joint
             truly still (stiction); it creeps at a rate of order ε. A smaller
-            ε is more faithful and makes the equations stiffer (the slope F_c/ε
+            ε is more faithful and makes the equations stiffer (the slope τ_C/ε
             at zero speed): an explicit solver then needs tiny steps, so pass
             ``method="LSODA"`` (or "Radau") to rd.simulate. ``epsilon=0`` gives
             the exact sign(θ̇), for the equations on paper rather than for
@@ -207,7 +208,7 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
             by virtual work: δW = Fᵀ δp = Fᵀ J δq.
 
     The parameters are those of the ideal arm (m_i, l_i, r_i, I_i per link,
-    then g), followed by d_i, then Fc_i, then Fx, Fy, as the options add them.
+    then g), followed by c_i, then tau_C_i, then Fx, Fy, as the options add them.
 
     M(q), C(q, q̇) and G(q) are built in closed form, with sums of angles kept
     together (cos(θ₂ + θ₃), never expanded): M from the centre-of-mass Jacobians,
@@ -223,7 +224,7 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
         >>> arm.coriolis_matrix[0, 1]
         -l1*m2*r2*(Derivative(theta1(t), t) + Derivative(theta2(t), t))*sin(theta2(t))
         >>> rd.models.planar_arm(2, friction="both", epsilon=0.01).forces[1]
-        -Fc2*tanh(100*Derivative(theta2(t), t)) - d2*Derivative(theta2(t), t)
+        -c2*Derivative(theta2(t), t) - tau_C2*tanh(100*Derivative(theta2(t), t))
     """
     n = _link_count(n)
     if friction not in FRICTION_KINDS:
@@ -265,15 +266,15 @@ def planar_arm(n=2, friction=None, epsilon=0.01, tip_force=False):
                        "planar_arm", n=n, friction=None, tip_force=False)
     Q = sp.zeros(n, 1)
     if friction in ("viscous", "both"):
-        d = sp.symbols(f"d1:{n + 1}", nonnegative=True)
-        params += list(d)
-        Q -= sp.Matrix([d[i] * qd[i] for i in range(n)])
+        c = sp.symbols(f"c1:{n + 1}", nonnegative=True)
+        params += list(c)
+        Q -= sp.Matrix([c[i] * qd[i] for i in range(n)])
     if friction in ("coulomb", "both"):
-        Fc = sp.symbols(f"Fc1:{n + 1}", nonnegative=True)
-        params += list(Fc)
+        tau_C = sp.symbols(f"tau_C1:{n + 1}", nonnegative=True)
+        params += list(tau_C)
         eps = sp.nsimplify(epsilon)
         s = [sp.sign(v) if eps == 0 else sp.tanh(v / eps) for v in qd]
-        Q -= sp.Matrix([Fc[i] * s[i] for i in range(n)])
+        Q -= sp.Matrix([tau_C[i] * s[i] for i in range(n)])
     if tip_force:
         F = sp.Matrix(sp.symbols("Fx Fy", real=True))
         params += list(F)
