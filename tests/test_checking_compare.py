@@ -425,3 +425,8 @@ def test_numbers_get_messages_about_numbers():
     assert fb.diagnosis == "number for a formula"
     assert "your answer is a number; the exercise asks for a formula in g, l, m and theta(t)" \
         in fb.message
+    # a matrix of numbers: said in words that read, and no partial score for entries that
+    # happen to match (here the zero one)
+    fb = fails(sp.Matrix([1.0, 0.0]), sp.Matrix([m * g * l, 0]), symbols=[m, g, l])
+    assert "your answer holds numbers only; the exercise asks for a formula" in fb.message
+    assert fb.score == 0.0 and "Score" not in fb.message

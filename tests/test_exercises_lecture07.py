@@ -134,6 +134,19 @@ def test_puma_payload_mistakes_are_the_slips_they_name():
     bare = rd.models.puma560().numeric().gravity_vector(q)[1]
     hint = next(h for h in wrong if "payload is missing" in h)
     assert wrong[hint] == pytest.approx(bare, rel=1e-12)
+    # the slips of merging, each computed here from the published parameters as a student
+    # would type them, and each apart from the answer at four figures
+    P = rd.models.PUMA560_PARAMETERS
+    slips = {"mass-weighted mean of link 6's and the payload's, not": {"m6": 1.59, "cz6": 0.1},
+             "did not move": {"m6": 1.59},
+             "rather than replacing it": {"m6": 1.5, "cx6": 0.0, "cy6": 0.0, "cz6": 0.1}}
+    arm = rd.models.serial_arm(rd.models.PUMA560_DH, "RRRRRR")   # masses as parameters
+    for words, change in slips.items():
+        hint = next(h for h in wrong if words in h)
+        value = arm.numeric(P | change).gravity_vector(q)[1]
+        assert wrong[hint] == pytest.approx(value, rel=1e-12)
+        assert f"{value:.4g}" != f"{expected('puma_payload_torque'):.4g}"
+        assert not ex.puma_payload_torque.check(float(f"{value:.4g}")).passed
 
 
 # -- the answers written other ways --------------------------------------------------------------
@@ -168,7 +181,8 @@ def test_the_number_passes_at_its_precision_and_not_coarser():
     exercise = ex.puma_payload_torque
     value = expected("puma_payload_torque")
     assert exercise.check(value).passed
-    assert exercise.check(round(value, 1)).passed          # 40.6: three figures
+    assert exercise.check(round(value, 2)).passed          # 40.61: four figures
+    assert not exercise.check(round(value, 1)).passed      # 40.6: too coarse
     assert not exercise.check(41.0).passed
     assert not exercise.check(-value).passed
 
@@ -216,7 +230,7 @@ def test_a_prismatic_joint_and_a_number_with_precision_are_among_them():
     # 7.1 to 7.3 are about the PR arm, whose first joint slides
     arm = rd.models.serial_arm([(0, sp.pi / 2, 0, 0), (l2, 0, 0, 0)], "PR")
     assert arm.joints[0] == "P" and expected("pr_mass_matrix")[0, 0] == m1 + m2
-    assert ex.puma_payload_torque.precision == 3
+    assert ex.puma_payload_torque.precision == 4
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -9,7 +9,7 @@ and the Puma 560 of `rd.models.puma560()`. The exercises ask for what it does no
 * 7.3 ``pr_tip_jacobian``: the 3 x 2 Jacobian J_v of its tip, v_tip = J_v q̇, in the base
   frame (a prismatic column and a revolute one);
 * 7.4 ``puma_payload_torque``: the shoulder's holding torque G_2 of the Puma 560 with a
-  1.5 kg payload 0.1 m beyond the wrist centre, at one pose (a number, 3 figures, N·m).
+  1.5 kg payload 0.1 m beyond the wrist centre, at one pose (a number, 4 figures, N·m).
 
 The PR arm: q1 is the slider's height along z0 (up; gravity along -z0), joint 2 turns link 2
 about the horizontal axis -y0, so that q2 = 0 points link 2 along +x0 and q2 > 0 lifts it.
@@ -109,17 +109,22 @@ PAYLOAD = {"m_p": 1.5, "offset": 0.1, "q_deg": (0.0, 30.0, -45.0, 0.0, 60.0, 0.0
 pose (degrees)."""
 
 
-def puma_payload_torque(m_p=None, offset=None, q=None, joint=2):
+def puma_payload_torque(m_p=None, offset=None, q=None, joint=2, merge="weighted"):
     """G_joint of the Puma 560 with a point payload m_p at `offset` along z6 from the origin of
-    frame 6, merged into link 6 (its mass and centre of mass; G needs nothing else)."""
+    frame 6, merged into link 6 (its mass and centre of mass; G needs nothing else). `merge`
+    puts back the slips of merging: "weighted" (right), "payload" (the centre of mass moved to
+    the payload's, link 6's own forgotten), "unmoved" (the mass added, the centre of mass
+    left), "replaced" (link 6 replaced by the payload)."""
     m_p = PAYLOAD["m_p"] if m_p is None else m_p
     offset = PAYLOAD["offset"] if offset is None else offset
     q = np.radians(PAYLOAD["q_deg"]) if q is None else np.asarray(q, dtype=float)
     p = dict(rd.models.PUMA560_PARAMETERS)
     m6 = p["m6"]
     c6 = np.array([p["cx6"], p["cy6"], p["cz6"]])
-    total = m6 + m_p
-    centre = (m6 * c6 + m_p * np.array([0.0, 0.0, offset])) / total
+    at = np.array([0.0, 0.0, offset])
+    total = m_p if merge == "replaced" else m6 + m_p
+    centre = {"weighted": (m6 * c6 + m_p * at) / (m6 + m_p), "payload": at, "replaced": at,
+              "unmoved": c6}[merge]
     p.update({"m6": total, "cx6": centre[0], "cy6": centre[1], "cz6": centre[2]})
     return float(_puma().numeric(p).gravity_vector(q)[joint - 1])
 
@@ -142,6 +147,14 @@ def _torque_mistakes():
         "(np.radians).": puma_payload_torque(q=degrees),
         "that is joint 3's (the elbow's) torque; the shoulder is joint 2.":
             puma_payload_torque(joint=3),
+        "link 6's own 0.09 kg is still there, with its centre of mass: the merged centre of "
+        "mass is the mass-weighted mean of link 6's and the payload's, not the payload's.":
+            puma_payload_torque(merge="payload"),
+        "the mass went up but the centre of mass did not move: it shifts towards the payload, "
+        "to the mass-weighted mean of link 6's and the payload's.":
+            puma_payload_torque(merge="unmoved"),
+        "link 6 itself stays: add the payload to its 0.09 kg rather than replacing it.":
+            puma_payload_torque(merge="replaced"),
     }
 
 
@@ -185,14 +198,13 @@ EXERCISES = [
     Number(
         name="puma_payload_torque",
         title="The Puma's shoulder torque with a payload",
-        expected=puma_payload_torque, precision=3, unit="N·m", mistakes=_torque_mistakes,
+        expected=puma_payload_torque, precision=4, unit="N·m", mistakes=_torque_mistakes,
         hint="G needs only the masses and the centres of mass. Merge the payload into link 6: "
              "its mass grows by m_p and its centre of mass moves to the weighted mean of c6 and "
              "(0, 0, 0.1) in frame 6. Then build serial_arm(rd.models.PUMA560_DH, 'RRRRRR') "
              "and evaluate G at the pose (in radians) with the changed parameters.",
         solution="m6 = 0.09 + 1.5 = 1.59 kg, c6 = (0.09·(0, 0, 0.032) + 1.5·(0, 0, 0.1))/1.59 = "
                  "(0, 0, 0.09615) m. With these in PUMA560_PARAMETERS, G_2 at (0°, 30°, -45°, "
-                 "0°, 60°, 0°) is 40.61 N m (the bare arm needs 34.22 N m): 40.6 to three "
-                 "figures.",
+                 "0°, 60°, 0°) is 40.61 N m to four figures (the bare arm needs 34.22 N m).",
     ),
 ]

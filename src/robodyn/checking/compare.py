@@ -1222,9 +1222,11 @@ class FormulaKey:
                 return Feedback(False, f"Not yet: {hint}", status="incorrect",
                                 score=right / parts if parts > 1 else 0.0, diagnosis=hint)
         if not numeric and not (ans_symbols or ans_funcs):
-            return fail(f"Not yet: {what} is a number{'s only' if parts > 1 else ''}; the "
-                        f"exercise asks for a formula in {self.listed}.",
-                        "number for a formula")
+            # no score: entries that happen to match are numbers, not the formula asked for
+            kind = "holds numbers only" if parts > 1 else "is a number"
+            return Feedback(False, f"Not yet: {what} {kind}; the exercise asks for a formula "
+                            f"in {self.listed}.", status="incorrect", score=0.0,
+                            diagnosis="number for a formula")
         nonzero = np.max(np.abs(e_vals)) > 0
         if nonzero and _close(a_vals, -e_vals, rtol):
             return fail("Not yet: the sign of your whole answer is flipped.", "sign")
