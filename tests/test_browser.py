@@ -314,12 +314,17 @@ def overflowing(browser, page: Path, width, height, mobile, shot=None) -> list[s
     browser.open(page.resolve().as_uri())
     found = browser.evaluate(_OVERFLOW)
     if shot is not None:
-        size = browser.evaluate("[document.documentElement.scrollWidth, "
-                                "document.documentElement.scrollHeight]")
+        # the whole page at once, in a viewport as tall as the page: laid out as a reader
+        # sees it (a capture beyond the viewport lays a tall page out anew, and the
+        # notation page then came out shifted sideways, its left part missing)
+        tall = min(browser.evaluate("document.documentElement.scrollHeight"), 30000)
+        browser.call("Emulation.setDeviceMetricsOverride", session=True, width=width,
+                     height=tall, deviceScaleFactor=1, mobile=mobile)
+        browser.evaluate(_SETTLE)  # the resize may typeset the math anew
+        tall = min(browser.evaluate("document.documentElement.scrollHeight"), 30000)
         data = browser.call("Page.captureScreenshot", session=True, format="png",
-                            captureBeyondViewport=True,
-                            clip={"x": 0, "y": 0, "width": size[0],
-                                  "height": min(size[1], 30000), "scale": 1})["data"]
+                            clip={"x": 0, "y": 0, "width": width, "height": tall,
+                                  "scale": 1})["data"]
         shot.parent.mkdir(parents=True, exist_ok=True)
         shot.write_bytes(base64.b64decode(data))
     browser.call("Emulation.clearDeviceMetricsOverride", session=True)
