@@ -49,7 +49,20 @@ from sympy.core.add import _unevaluated_Add
 from sympy.core.mul import _unevaluated_Mul
 
 from .lagrange import LagrangianSystem, dynamicsymbols, t
-from .numeric import _check_plain, _NotPlain, _read_state, _solve_lines
+
+# the one-state machinery of numeric.py, the same for an arm: its generated-code names,
+# state readers, Cholesky lines, the tests of t, and _NOT_FAST, what generated code raises
+# where it is not given one state of plain floats (or the numbers leave a domain)
+from .numeric import (
+    _BIG,
+    _MATH_NAMES,
+    _NOT_FAST,
+    _TIMES,
+    _array,
+    _check_plain,
+    _read_state,
+    _solve_lines,
+)
 
 __all__ = ["rot_x", "rot_y", "rot_z", "skew", "dh_transform", "forward_kinematics",
            "propagate_velocities", "kinetic_energy", "inertia_matrix", "SerialArm",
@@ -598,6 +611,12 @@ class _Algebra:
                 p = alt
         return p
 
+    @functools.cached_property
+    def image_sizes(self):
+        """What writing each generator costs in an expression: its operations, plus the
+        multiplication that takes it into a product (Horner's rule weighs factors by it)."""
+        return [sp.count_ops(x) + 1 for x in self._image]
+
     def display_form(self, p):
         """p in whichever of its cos and sin forms has fewest terms (`shortest`), and in sums
         of angles of parallel joints if that has fewer still: the same value."""
@@ -705,9 +724,7 @@ class _Horner:
         self.alg, self.least = alg, least
         self.width = len(alg._image)
         self.images = list(alg._image) + list(betas)
-        if getattr(alg, "_sizes", None) is None:
-            alg._sizes = [sp.count_ops(x) + 1 for x in alg._image]  # + its multiplication
-        self.sizes = alg._sizes + [sp.count_ops(x) + 1 for x in betas]
+        self.sizes = alg.image_sizes + [sp.count_ops(x) + 1 for x in betas]
         self._powers, self._memo = {}, {}
 
     def expr(self, polys):
@@ -1904,7 +1921,7 @@ def _arm_model_class():
             function = self._functions.get((name, kind)) or self._function(name, kind)
             try:
                 return function(t, *states)
-            except _NOT_ONE:
+            except _NOT_FAST:
                 return self._retry(function, t, states)  # ints as floats, say
 
         # -- states ----------------------------------------------------------------------
@@ -2092,7 +2109,7 @@ def _arm_model_class():
             def rhs(time, y, tau=None):
                 try:
                     return fast(time, y, tau)
-                except _NOT_ONE:  # M not positive definite, tau not n numbers, ...
+                except _NOT_FAST:  # M not positive definite, tau not n numbers, ...
                     return general(time, y, tau)
 
             if tau_fn is None:
@@ -2493,22 +2510,15 @@ def _signed(s, r, names):
     return _ref(r, names) if s == 1 else f"-{_ref(r, names)}"
 
 
-# what generated one-state code raises where it is not given one state of plain floats, or
-# where the numbers leave a function's domain (a Cholesky factor of a singular M): then the
-# general path answers, or says what is wrong
-_NOT_ONE = (_NotPlain, TypeError, ValueError, ArithmeticError)
-
 _BLOCK = 8192  # samples per block of a batch: the buffers stay in cache
-_BIG = 1e300  # a time t with -_BIG < t < _BIG is finite (and an int in it converts to float)
-_TIMES = frozenset({float, int, np.float64})  # a time t the one-state code takes as it is
-_array, _fromiter = np.array, np.fromiter  # looked up once: one state takes microseconds
+_fromiter = np.fromiter  # looked up once: one state takes microseconds
 
-# the names generated code calls: math on plain floats (and on the parameters, in the
-# prologues of the array code), numpy's ufuncs writing into buffers in the array code
-_GENERATED_NAMES = {"cos": math.cos, "sin": math.sin, "sqrt": math.sqrt, "ndarray": np.ndarray,
-                    "NotPlain": _NotPlain, "add": np.add, "subtract": np.subtract,
-                    "multiply": np.multiply, "divide": np.divide, "tan": np.tan,
-                    "negative": np.negative, "copyto": np.copyto}
+# the names generated code calls: numeric.py's (math on plain floats, and on the parameters
+# in the prologues of the array code), and numpy's ufuncs writing into buffers in the array
+# code (its tan works on a block at once)
+_GENERATED_NAMES = _MATH_NAMES | {"add": np.add, "subtract": np.subtract,
+                                  "multiply": np.multiply, "divide": np.divide, "tan": np.tan,
+                                  "negative": np.negative, "copyto": np.copyto}
 
 
 class _ArmCode:
