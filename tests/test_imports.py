@@ -25,3 +25,17 @@ def test_the_heavy_parts_load_when_used():
                           timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["True", "True"]
+
+
+def test_import_robodyn_takes_what_is_loaded_out_of_full_collections():
+    probe = ("import gc, sympy\n"
+             "before = gc.get_freeze_count()\n"
+             "import robodyn\n"
+             "collected = [o for o in gc.get_objects() if type(o).__module__.startswith('sympy')]\n"
+             "print(before, gc.get_freeze_count(), len(collected))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    before, frozen, sympy_left = map(int, done.stdout.split())
+    # sympy's objects are frozen, so a full collection no longer walks them
+    assert before == 0 and frozen > 20_000 and sympy_left < 100

@@ -270,3 +270,32 @@ def test_coordinates_made_by_hand_with_function_of_t():
     m, k = sp.symbols("m k", positive=True)
     s = rd.LagrangianSystem([x], m * x.diff(t) ** 2 / 2, k * x ** 2 / 2)
     assert is_zero(s.equations_of_motion[0] - (m * x.diff(t, 2) + k * x))
+
+
+def test_the_tidy_up_skips_trigsimp_only_where_trigsimp_changes_nothing():
+    """_tidy leaves out trigsimp where no identity can apply: on random sums of angle
+    functions, whenever it does, trigsimp would have given the same expression."""
+    import random
+
+    from robodyn.lagrange import _has_trig_products, _tidy
+
+    q1, q2 = rd.dynamicsymbols("q1 q2")
+    a, b = sp.symbols("a b", positive=True)
+    qd1, qd2 = q1.diff(t), q2.diff(t)
+    angles = [sp.sin(q1), sp.cos(q1), sp.cos(q2), sp.sin(q2), sp.sin(q1 + q2), sp.cos(2 * q1),
+              sp.sin(q1 - q2), sp.tan(q1), sp.sin(a), sp.cos(a), sp.sinh(q2), 1]
+    others = [a, b, qd1, qd1 ** 2, a * b, qd1 * qd2, 1, q1, sp.exp(-a * t)]
+    rng, skipped = random.Random(7), 0
+    while skipped < 60:
+        e = sp.expand(sp.Add(*(rng.choice([-3, -1, 1, 2, sp.Rational(1, 2)]) * rng.choice(others)
+                               * rng.choice(angles) for _ in range(rng.randint(1, 5)))))
+        if not _has_trig_products(e):
+            skipped += 1
+            assert sp.factor_terms(sp.trigsimp(e)) == sp.factor_terms(e), e
+    # where an identity applies, the test says so (and trigsimp runs)
+    for e in (sp.sin(q1) ** 2 + sp.cos(q1) ** 2, sp.sin(q1) * sp.cos(q2), 1 / sp.cos(q1),
+              sp.cos(2 * q1), sp.sin(q1 - q2) + sp.sin(q1 + q2), a * sp.sin(q1) + a * sp.cos(q1),
+              sp.cosh(q1) ** 2, sp.sqrt(1 - sp.sin(q1) ** 2)):
+        assert _has_trig_products(e), e
+    assert sp.simplify(_tidy(sp.sin(q1) ** 2 * qd1 + sp.cos(q1) ** 2 * qd1) - qd1) == 0
+    assert _tidy(sp.sin(q1) ** 2 * qd1 + sp.cos(q1) ** 2 * qd1) == qd1

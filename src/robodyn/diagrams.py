@@ -665,7 +665,12 @@ def _fit(fig, ax, scale):
 
     ax.set_xlim(-1, 1)
     ax.set_ylim(-1, 1)
-    for _ in range(3):
+    for rounds in range(3):
+        # the first round measures the labels (sized in points) at a guessed scale; once a
+        # round keeps the scale it measured at, the next would measure the same: done
+        if rounds == 2 and scale == measured_at:
+            break
+        measured_at = scale
         renderer = fig.canvas.get_renderer()
         pts = extents()
         lo, hi = pts.min(axis=0), pts.max(axis=0)

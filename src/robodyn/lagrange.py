@@ -62,12 +62,48 @@ def _tidy(expr, n=1):
     `trigsimp` only runs for systems of one or two coordinates and small
     expressions: its cost grows fast and varies run to run, so larger systems
     keep the expanded form (models.planar_arm builds its compact form directly).
+    It runs only where an identity can apply, a product or power of sines and
+    cosines: most entries have none, and trigsimp costs tens of milliseconds each.
     It never changes the value.
     """
     expr = sp.expand(expr)
     if n > 2 or sp.count_ops(expr) > 200:
         return expr
+    if not _has_trig_products(expr):
+        return sp.factor_terms(expr)
     return sp.factor_terms(sp.trigsimp(expr))
+
+
+_TRIG = sp.functions.elementary.trigonometric.TrigonometricFunction
+
+
+def _has_trig_products(expr):
+    """Whether a trigonometric identity may apply to expr: some product has two trigonometric
+    factors, or some power of one is not its first (sin(q)**2, sin(a)*cos(b), 1/cos(q));
+    one has a compound angle (cos(2 q), sin(q1 + q2): sums and multiples of angles have
+    identities of their own); two functions of one angle appear (a sin(q) + a cos(q) is
+    √2 a sin(q + π/4)), or a hyperbolic one. Without any, trigsimp leaves expr as it is
+    (a sin(q) + b cos(p)), and its tens of milliseconds can be saved."""
+    angles = set()
+    for node in sp.preorder_traversal(expr):
+        if isinstance(node, sp.functions.elementary.hyperbolic.HyperbolicFunction):
+            return True
+        if isinstance(node, _TRIG):
+            angle = node.args[0]
+            if not isinstance(angle, (sp.Symbol, AppliedUndef)) or angle in angles:
+                return True
+            angles.add(angle)
+        elif isinstance(node, sp.Pow) and isinstance(node.base, _TRIG) and node.exp != 1:
+            return True
+        elif isinstance(node, sp.Mul):
+            factors = 0
+            for factor in node.args:
+                base, exp = factor.as_base_exp()
+                if isinstance(base, _TRIG):
+                    factors += exp if exp.is_Integer and exp > 0 else 2
+            if factors > 1:
+                return True
+    return False
 
 
 def _collect_trig(expr):
@@ -649,7 +685,7 @@ class Derivation:
 
     def _lines(self):
         """One (left side, right side) pair of LaTeX per displayed equation."""
-        from sympy.physics.vector.printing import vlatex as lx  # (see dynamicsymbols)
+        from .printing import vlatex as lx
 
         sys = self.system
         rows = [(r"L = T - V", lx(sys.lagrangian))]

@@ -1,39 +1,135 @@
 """sympy output as the course writes it: θ̇ for dθ/dt, θ for θ(t).
 
-`init_printing` turns on sympy's mechanics printing (``init_vprinting`` of
-sympy.physics.vector) with its printers loaded when the first expression is shown:
-importing sympy.physics.vector takes a fifth to a third of a second, a notebook's
-first cell is quicker without it, and a page that shows no formula never pays it.
+`init_printing` turns on the mechanics printing of sympy's ``init_vprinting``
+(sympy.physics.vector) with printers of this module that print the same: importing
+sympy.physics.vector to get its printers takes a fifth of a second, which a lecture
+that uses no vectors should not pay. ``vlatex(expr)`` is the LaTeX of that printing.
+
+Example:
+    >>> import robodyn as rd
+    >>> q1 = rd.dynamicsymbols("q1")
+    >>> rd.printing.vlatex(q1.diff(rd.t, 2) + q1**2)
+    'q_{1}^{2} + \\ddot{q}_{1}'
 """
 
 import builtins
 import sys
 
 import sympy as sp
+from sympy.core.function import AppliedUndef, Derivative, UndefinedFunction
+from sympy.printing.latex import LatexPrinter
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.pretty.pretty import PrettyPrinter
+from sympy.printing.pretty.pretty_symbology import center_accent, pretty_use_unicode
+from sympy.printing.str import StrPrinter
+
+_T = sp.Symbol("t")  # the time of rd.dynamicsymbols (and of sympy's)
+_DOTS_LATEX = {1: r"\dot", 2: r"\ddot", 3: r"\dddot", 4: r"\ddddot"}
+_DOTS_UNICODE = {0: "", 1: "\N{COMBINING DOT ABOVE}", 2: "\N{COMBINING DIAERESIS}",
+                 3: "\N{COMBINING THREE DOTS ABOVE}", 4: "\N{COMBINING FOUR DOTS ABOVE}"}
 
 
-def _printer(name):
-    """sympy.physics.vector.printing's `name` (vlatex, vpprint, vsstrrepr), imported on
-    its first call."""
-    def printer(expr, **settings):
-        from sympy.physics.vector import printing
-
-        return getattr(printing, name)(expr, **settings)
-
-    printer.__name__ = name
-    return printer
+def _of_time(expr):
+    """q(t): an undefined function of the time alone, which prints as q."""
+    return isinstance(expr, AppliedUndef) and expr.args == (_T,)
 
 
-# vlatex is public: a cell that writes a formula into a text (a Latex display) uses it
-vlatex, _vpprint, _vsstrrepr = (_printer(name) for name in ("vlatex", "vpprint", "vsstrrepr"))
+class _LatexPrinter(LatexPrinter):
+    """q for q(t), and dots for its time derivatives up to the fourth."""
+
+    def _print_Function(self, expr, exp=None):
+        if not _of_time(expr):
+            special = getattr(self, "_print_" + expr.func.__name__, None)
+            if special is not None and not isinstance(type(expr), UndefinedFunction):
+                return special(expr, exp)  # Γ(x), say, called here from a derivative
+            return super()._print_Function(expr, exp)
+        name = sp.Symbol(expr.func.__name__)
+        if exp is None:
+            return self._print(name)
+        base = self.parenthesize_super(self.parenthesize(name, PRECEDENCE["Pow"]))
+        return f"{base}^{{{exp}}}"
+
+    def _print_Derivative(self, expr):
+        expr = expr.doit()  # an unevaluated d/dt of a product prints as its value
+        if not isinstance(expr, Derivative):
+            return rf"\left({self.doprint(expr)}\right)"
+        order = len(expr.variables)
+        if any(v != _T for v in expr.variables) or order not in _DOTS_LATEX:
+            return super()._print_Derivative(expr)
+        # the dots go on the letter, a subscript stays below: \dot{q}_{1}
+        letter, _, index = self._print_Function(expr.expr).partition("_")
+        return f"{_DOTS_LATEX[order]}{{{letter}}}" + (f"_{index}" if index else "")
+
+
+class _PrettyPrinter(PrettyPrinter):
+    """The unicode picture: q for q(t), a combining dot per time derivative."""
+
+    def _print_Function(self, e, *args, **kwargs):
+        if not _of_time(e):
+            return super()._print_Function(e, *args, **kwargs)
+        return self._print_Symbol(sp.Symbol(e.func.__name__))
+
+    def _print_Derivative(self, deriv):
+        order = len(deriv.variables)
+        if any(v != _T for v in deriv.variables) or not _of_time(deriv.expr) or order > 4:
+            return super()._print_Derivative(deriv)
+        form = self._print_Function(deriv.expr)
+        if len(form.picture) > 1:  # a name drawn on several lines: the general form
+            return super()._print_Derivative(deriv)
+        if self._use_unicode:
+            form.picture = [center_accent(form.picture[0], _DOTS_UNICODE[order])]
+        else:
+            form.picture[0] += "'" * order + "(t)"
+        return form
+
+
+class _StrReprPrinter(StrPrinter):
+    """The plain text: q for q(t), q' for its rate (strings as their repr)."""
+
+    def _print_Derivative(self, e):
+        if isinstance(type(e.expr), UndefinedFunction) and _T in e.variables:
+            return str(e.expr.func) + "'" * len(e.variables)
+        return StrPrinter().doprint(e)
+
+    def _print_Function(self, e):
+        if isinstance(type(e), UndefinedFunction):
+            return StrPrinter().doprint(e).replace(f"({_T})", "")
+        return e.func.__name__ + f"({self.stringify(e.args, ', ')})"
+
+    def _print_str(self, s):
+        return repr(s)
+
+
+def vlatex(expr, **settings):
+    """The LaTeX of expr with q for q(t) and dots for its rates (sympy's vlatex).
+
+    Example:
+        >>> import robodyn as rd
+        >>> rd.printing.vlatex(rd.dynamicsymbols("theta").diff(rd.t))
+        '\\dot{\\theta}'
+    """
+    return _LatexPrinter(settings).doprint(expr)
+
+
+def _vpprint(expr, **settings):
+    printer = _PrettyPrinter(settings)
+    unicode = pretty_use_unicode(printer._settings["use_unicode"])
+    try:
+        return printer.doprint(expr)
+    finally:
+        pretty_use_unicode(unicode)
+
+
+def _vsstrrepr(expr, **settings):
+    return _StrReprPrinter(settings).doprint(expr)
 
 
 def init_printing(use_latex="mathjax", **options):
     r"""Print sympy results with dots for time derivatives, as sympy's ``init_vprinting``.
 
-    The same printers and the same output as
-    ``sympy.physics.mechanics.init_vprinting(use_latex=..., **options)``; the options are
-    those of ``sympy.init_printing``. Call it once, in a notebook's first cell.
+    The same output as ``sympy.physics.mechanics.init_vprinting(use_latex=..., **options)``,
+    from this module's printers; the options are those of ``sympy.init_printing``. Call it
+    once, in a notebook's first cell.
 
     Example:
         >>> import robodyn as rd
