@@ -1,6 +1,9 @@
 """Speed of robodyn's numeric layer beside its peers, and of what a student feels.
 
-Usage: python benchmarks/numeric.py [--quick]
+Usage: python benchmarks/numeric.py [--quick] [--notebooks]
+
+--notebooks times only what a student feels: the imports and the lectures, each lecture
+three times over (the machine's speed drifts: the median and the slowest are printed).
 
 Prints medians over repeated runs, in one process, and the ratios the speed goals
 are stated in. Each peer is timed in turns with robodyn, so that a change in the
@@ -56,6 +59,7 @@ from peers import SympyBaseline, pin, pinocchio_arm, rtb, toolbox_arm  # noqa: E
 
 ROOT = Path(__file__).resolve().parent.parent
 QUICK = "--quick" in sys.argv
+NOTEBOOKS_ONLY = "--notebooks" in sys.argv
 
 
 def arm_params(n):
@@ -375,14 +379,28 @@ def notebooks():
                       for k in ("iopub.execute_input", "shell.execute_reply"))
         return (end - start).total_seconds()
 
-    for path in sorted((ROOT / "lectures").glob("[0-9]*.ipynb")):
+    def run(path):
         nb = nbformat.read(path, as_version=4)
         start = time.perf_counter()
         NotebookClient(nb, timeout=120, kernel_name="python3", record_timing=True,
                        resources={"metadata": {"path": str(path.parent)}}).execute()
-        row(f"notebook {path.name}", time.perf_counter() - start, None, "goal <= 10 s")
         setup = next(c for c in nb.cells if c.cell_type == "code")
-        row("  its first (import) cell", seconds(setup), None, "goal <= 1 s")
+        return time.perf_counter() - start, seconds(setup)
+
+    rounds = 3 if NOTEBOOKS_ONLY else 1
+    paths = sorted((ROOT / "lectures").glob("[0-9]*.ipynb"))
+    times = {path: [] for path in paths}
+    for _ in range(rounds):  # round by round, so that a slow spell falls on every lecture
+        for path in paths:
+            times[path].append(run(path))
+    for path in paths:
+        total = [run_time for run_time, _ in times[path]]
+        first = [cell for _, cell in times[path]]
+        most = f" (slowest of {rounds}: {{}})" if rounds > 1 else "{}"
+        row(f"notebook {path.name}", statistics.median(total), None,
+            "goal <= 10 s" + most.format(fmt(max(total)) if rounds > 1 else ""))
+        row("  its first (import) cell", statistics.median(first), None,
+            "goal <= 1 s" + most.format(fmt(max(first)) if rounds > 1 else ""))
 
 
 if __name__ == "__main__":
@@ -390,6 +408,11 @@ if __name__ == "__main__":
                 in (("Pinocchio", pin), ("Robotics Toolbox", rtb)) if module is not None]
     print(", ".join(versions) or "No optional peer is installed: their rows say so.", "\n")
     print(f"  {'what':<46} {'robodyn':>10} {'peer':>10}  peer/robodyn")
+    if NOTEBOOKS_ONLY:
+        as_a_student_has_it()
+        import_time()
+        notebooks()
+        sys.exit()
     for n in (2, 6):
         inverse_dynamics(n)
     for n in (2, 6):
