@@ -607,11 +607,17 @@ def test_a_rerun_never_erases_earlier_results(tmp_path, course):
     assert sorted(_rows(out)) == ["a.txt", "b.txt"]
 
 
+def _default_sigint():
+    # a test suite started in the background (`make test &`) passes SIGINT on ignored, and
+    # Python then leaves Ctrl-C ignored: the grader must get it as a terminal would give it
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cli(args, **kwargs):
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), TMPDIR=tempfile.gettempdir())
     return subprocess.Popen([sys.executable, "-m", "robodyn.grade", *args], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            **kwargs)
+                            preexec_fn=_default_sigint, **kwargs)
 
 
 def _rows(out):
