@@ -665,6 +665,7 @@ def _fit(fig, ax, scale):
 
     ax.set_xlim(-1, 1)
     ax.set_ylim(-1, 1)
+    measured_at = None  # the scale the last round measured the labels at
     for rounds in range(3):
         # the first round measures the labels (sized in points) at a guessed scale; once a
         # round keeps the scale it measured at, the next would measure the same: done
