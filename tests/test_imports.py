@@ -1,8 +1,8 @@
 """`import robodyn` stays light: a notebook's first cell pays for nothing it does not use."""
 
 import json
-import subprocess
-import sys
+
+from tests.fresh_python import run_fresh
 
 
 def test_import_robodyn_loads_nothing_heavy():
@@ -10,10 +10,7 @@ def test_import_robodyn_loads_nothing_heavy():
              "print(json.dumps(sorted(m for m in ('scipy', 'scipy.integrate', 'matplotlib', "
              "'ipywidgets', 'nbformat', 'nbclient', 'sympy.physics.mechanics') "
              "if m in sys.modules)))")
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                          timeout=120)
-    assert done.returncode == 0, done.stderr
-    assert json.loads(done.stdout) == []
+    assert json.loads(run_fresh(probe)) == []
 
 
 def test_the_heavy_parts_load_when_used():
@@ -21,10 +18,7 @@ def test_the_heavy_parts_load_when_used():
              "traj = rd.simulate(rd.models.pendulum(), [0.1], [0.0], (0, 0.1),\n"
              "                   params={'m': 1, 'l': 1, 'g': 9.81})\n"
              "print('scipy.integrate' in sys.modules, len(traj.t) > 1)")
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                          timeout=120)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["True", "True"]
+    assert run_fresh(probe).split() == ["True", "True"]
 
 
 def test_import_robodyn_takes_what_is_loaded_out_of_full_collections():
@@ -33,9 +27,6 @@ def test_import_robodyn_takes_what_is_loaded_out_of_full_collections():
              "import robodyn\n"
              "collected = [o for o in gc.get_objects() if type(o).__module__.startswith('sympy')]\n"
              "print(before, gc.get_freeze_count(), len(collected))")
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                          timeout=120)
-    assert done.returncode == 0, done.stderr
-    before, frozen, sympy_left = map(int, done.stdout.split())
+    before, frozen, sympy_left = map(int, run_fresh(probe).split())
     # sympy's objects are frozen, so a full collection no longer walks them
     assert before == 0 and frozen > 20_000 and sympy_left < 100

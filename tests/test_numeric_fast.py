@@ -218,12 +218,10 @@ def test_a_singular_mass_matrix_at_one_state_says_so(n):
 
 # -- the symbolic side of the speed items ----------------------------------------------
 def test_dynamicsymbols_are_sympys_own_without_importing_sympy_physics():
-    import subprocess
-    import sys
+    from tests.fresh_python import run_fresh
     code = ("import sys, robodyn as rd; before = 'sympy.physics.vector' in sys.modules; "
             "rd.models.planar_arm(2); print(before, 'sympy.physics.vector' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
+    out = run_fresh(code).split()
     assert out[1] == out[0]  # building an arm does not import sympy.physics.vector
     from sympy.physics.vector import dynamicsymbols
     for args in [("q1 q2",), ("x",), ("x", 1), ("q", 2), ("a:c",)]:

@@ -2,8 +2,8 @@
 need no sympy.physics.vector."""
 
 import json
-import subprocess
-import sys
+
+from tests.fresh_python import run_fresh
 
 # a notebook's display of a few expressions, in an IPython shell of its own
 SHOW = """
@@ -25,10 +25,7 @@ print(json.dumps({{'before': before, 'after': after, 'terminal': terminal, 'show
 
 
 def show(setup):
-    done = subprocess.run([sys.executable, "-c", SHOW.format(setup=setup)], capture_output=True,
-                          text=True, timeout=120)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return json.loads(run_fresh(SHOW.format(setup=setup)).strip().splitlines()[-1])
 
 
 def test_init_printing_shows_what_init_vprinting_shows_and_imports_it_late():
@@ -54,11 +51,7 @@ def test_outside_a_notebook_sympy_decides():
              "rd.init_printing()\n"
              "theta = rd.dynamicsymbols('theta')\n"
              "sys.displayhook(theta.diff(rd.t))\n")
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                          timeout=120)
-    assert done.returncode == 0, done.stderr
-
-    assert done.stdout.strip() == "θ̇"  # sympy's own plain-Python printing, with the dot
+    assert run_fresh(probe).strip() == "θ̇"  # sympy's own plain-Python printing, with the dot
 
 
 def test_each_printer_prints_what_sympys_mechanics_printer_prints():
