@@ -393,14 +393,16 @@ def notebooks():
     for _ in range(rounds):  # round by round, so that a slow spell falls on every lecture
         for path in paths:
             times[path].append(run(path))
+    def slowest(values):
+        return f" (slowest of {rounds}: {fmt(max(values))})" if rounds > 1 else ""
+
     for path in paths:
         total = [run_time for run_time, _ in times[path]]
         first = [cell for _, cell in times[path]]
-        most = f" (slowest of {rounds}: {{}})" if rounds > 1 else "{}"
         row(f"notebook {path.name}", statistics.median(total), None,
-            "goal <= 10 s" + most.format(fmt(max(total)) if rounds > 1 else ""))
+            "goal <= 10 s" + slowest(total))
         row("  its first (import) cell", statistics.median(first), None,
-            "goal <= 1 s" + most.format(fmt(max(first)) if rounds > 1 else ""))
+            "goal <= 1 s" + slowest(first))
 
 
 if __name__ == "__main__":

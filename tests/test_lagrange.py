@@ -277,7 +277,7 @@ def test_the_tidy_up_skips_trigsimp_only_where_trigsimp_changes_nothing():
     functions, whenever it does, trigsimp would have given the same expression."""
     import random
 
-    from robodyn.lagrange import _has_trig_products, _tidy
+    from robodyn.lagrange import _tidy, _trig_identity_may_apply
 
     q1, q2 = rd.dynamicsymbols("q1 q2")
     a, b = sp.symbols("a b", positive=True)
@@ -289,13 +289,13 @@ def test_the_tidy_up_skips_trigsimp_only_where_trigsimp_changes_nothing():
     while skipped < 60:
         e = sp.expand(sp.Add(*(rng.choice([-3, -1, 1, 2, sp.Rational(1, 2)]) * rng.choice(others)
                                * rng.choice(angles) for _ in range(rng.randint(1, 5)))))
-        if not _has_trig_products(e):
+        if not _trig_identity_may_apply(e):
             skipped += 1
             assert sp.factor_terms(sp.trigsimp(e)) == sp.factor_terms(e), e
     # where an identity applies, the test says so (and trigsimp runs)
     for e in (sp.sin(q1) ** 2 + sp.cos(q1) ** 2, sp.sin(q1) * sp.cos(q2), 1 / sp.cos(q1),
               sp.cos(2 * q1), sp.sin(q1 - q2) + sp.sin(q1 + q2), a * sp.sin(q1) + a * sp.cos(q1),
               sp.cosh(q1) ** 2, sp.sqrt(1 - sp.sin(q1) ** 2)):
-        assert _has_trig_products(e), e
+        assert _trig_identity_may_apply(e), e
     assert sp.simplify(_tidy(sp.sin(q1) ** 2 * qd1 + sp.cos(q1) ** 2 * qd1) - qd1) == 0
     assert _tidy(sp.sin(q1) ** 2 * qd1 + sp.cos(q1) ** 2 * qd1) == qd1

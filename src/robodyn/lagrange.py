@@ -69,7 +69,7 @@ def _tidy(expr, n=1):
     expr = sp.expand(expr)
     if n > 2 or sp.count_ops(expr) > 200:
         return expr
-    if not _has_trig_products(expr):
+    if not _trig_identity_may_apply(expr):
         return sp.factor_terms(expr)
     return sp.factor_terms(sp.trigsimp(expr))
 
@@ -77,7 +77,7 @@ def _tidy(expr, n=1):
 _TRIG = sp.functions.elementary.trigonometric.TrigonometricFunction
 
 
-def _has_trig_products(expr):
+def _trig_identity_may_apply(expr):
     """Whether a trigonometric identity may apply to expr: some product has two trigonometric
     factors, or some power of one is not its first (sin(q)**2, sin(a)*cos(b), 1/cos(q));
     one has a compound angle (cos(2 q), sin(q1 + q2): sums and multiples of angles have
